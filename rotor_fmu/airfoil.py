@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +27,12 @@ from .jit import njit
 
 TABLE = 0
 LINEAR = 1
+TABLE_UNIFORM = 2    # kernel code only: a table on uniform grids, its cells found by arithmetic
+
+# A table's nodes lie on a uniform grid when every node is a whole number of steps from the first,
+# the step a multiple of GRID_QUANTUM (deg or Mach); finer grids than MAX_UNIFORM_POINTS are not made.
+GRID_QUANTUM = 1e-6
+MAX_UNIFORM_POINTS = 4000
 
 PI = np.pi
 TWO_PI = 2.0 * np.pi
@@ -123,7 +130,25 @@ class Section:
         return float(self.mach[-1]) if self.kind == TABLE else float("inf")
 
     def kernel_args(self):
-        """The tuple the kernels take: kind, linear constants, grids and the raveled tables."""
+        """The tuple the kernels take: kind, linear constants, grids and the raveled tables.
+
+        A table whose alpha and Mach nodes lie on uniform grids (the NACA 0012 table: every degree,
+        every 0.1 Mach) is handed over resampled onto those grids, kind TABLE_UNIFORM: the compiled
+        engine then finds an element's cell by arithmetic instead of a search. Bilinear interpolation
+        on a finer grid that holds every node reproduces the original interpolant exactly (it is
+        bilinear within each original cell), so the coefficients are the same up to rounding."""
+        return self._kernel_tuple
+
+    @cached_property
+    def _kernel_tuple(self):
+        if self.kind == TABLE:
+            alpha = uniform_grid(np.rad2deg(self.alpha_rad))
+            mach = uniform_grid(self.mach)
+            if alpha is not None and mach is not None:
+                alpha = np.deg2rad(alpha)
+                cl = _block_on(self.alpha_rad, self.mach, self.cl, alpha, mach)
+                cd = _block_on(self.alpha_rad, self.mach, self.cd, alpha, mach)
+                return (TABLE_UNIFORM, 0.0, 0.0, alpha, mach, cl.ravel(), cd.ravel())
         return (self.kind, self.lift_slope_per_rad, self.drag, self.alpha_rad, self.mach,
                 np.ascontiguousarray(self.cl).ravel(), np.ascontiguousarray(self.cd).ravel())
 
@@ -136,6 +161,26 @@ class Section:
         m = np.ascontiguousarray(np.broadcast_to(m, shape)).ravel()
         cl, cd, clamped = section_coefficients(np.deg2rad(a), m, *self.kernel_args())
         return cl.reshape(shape), cd.reshape(shape), int(np.sum(clamped))
+
+
+def uniform_grid(nodes) -> np.ndarray | None:
+    """The coarsest uniform grid from nodes[0] to nodes[-1] that holds every node (within
+    GRID_QUANTUM), or None when there is none of at most MAX_UNIFORM_POINTS points."""
+    nodes = np.asarray(nodes, dtype=float)
+    steps = np.round((nodes - nodes[0]) / GRID_QUANTUM)
+    if np.max(np.abs(steps * GRID_QUANTUM - (nodes - nodes[0]))) > 0.01 * GRID_QUANTUM:
+        return None
+    step = int(np.gcd.reduce(steps.astype(np.int64)))
+    if step == 0:
+        return None
+    n = int(steps[-1]) // step + 1
+    if n > MAX_UNIFORM_POINTS:
+        return None
+    grid = nodes[0] + np.arange(n) * (step * GRID_QUANTUM)
+    grid[-1] = nodes[-1]
+    # the nodes themselves, exactly
+    grid[(steps // step).astype(np.int64)] = nodes
+    return grid
 
 
 def _block_on(block_alpha, block_mach, values, alpha, mach):

@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 from . import inflow as _inflow
-from .airfoil import LINEAR, _bilinear, fold_angle, hunt, section_coefficients, wrap_angle
+from .airfoil import LINEAR, TABLE_UNIFORM, _bilinear, fold_angle, hunt, section_coefficients
 from .jit import HAVE_NUMBA, njit, prange
 
 # Compiled: element-by-element loops. Plain numpy: whole (blades x elements) arrays.
@@ -74,6 +74,18 @@ STATUS_NAMES = {RUNNING: "running", STEADY: "steady", FLAP_DIVERGENCE: "flap_div
 FLAP_CHECK_CODES = {"settled": 0, "amplitude": 1, "always": 2}
 
 TWO_PI = 2.0 * np.pi
+PI = np.pi
+
+# Fast-math flags of the element kinematics: reassociation, FMA contraction and no signed zeros, so
+# that the loop vectorises. Not nnan/ninf: NaN must still propagate to the verdict checks.
+FAST = {"reassoc", "contract", "nsz"}
+
+# atan(z) = z P(z^2) for |z| <= tan(pi/8); P near-minimax, relative error 4e-18 (tools/fit_atan.py).
+ATAN_P = (1.0, -0.3333333333333312, 0.19999999999940893, -0.14285714279250245, 0.11111110744919658,
+          -0.09090896809064027, 0.07692045330902225, -0.06662951813629191, 0.05846878297330872,
+          -0.05035102456601552, 0.03796525745386593, -0.017805397205419446)
+(_P1, _P2, _P3, _P4, _P5, _P6, _P7, _P8, _P9, _P10, _P11) = ATAN_P[1:]
+TAN_PI_8 = 0.41421356237309503
 
 
 # ---------------------------------------------------------------- kernels
@@ -159,9 +171,51 @@ def _blade_loads_vectorised(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_
     return res[1], res[2], res[10]
 
 
+@njit(fastmath=FAST)
+def atan2_poly(y, x):
+    """atan2(y, x) without a library call, so that the element loop vectorises; within one ulp
+    of math.atan2 (tests/test_section_kernel.py). The octant folds min/max(|x|, |y|) into [0, 1],
+    atan(t) = pi/4 + atan((t - 1)/(t + 1)) folds [tan(pi/8), 1] into |z| <= tan(pi/8)."""
+    ax = abs(x)
+    ay = abs(y)
+    hi = max(ax, ay)
+    t = min(ax, ay) / hi if hi > 0.0 else 0.0
+    big = t > TAN_PI_8
+    z = (t - 1.0) / (t + 1.0) if big else t
+    w = z * z
+    q = _P1 + w * (_P2 + w * (_P3 + w * (_P4 + w * (_P5 + w * (_P6 + w * (_P7 + w * (_P8 + w * (
+        _P9 + w * (_P10 + w * _P11)))))))))
+    a = z + z * w * q
+    if big:
+        a += 0.25 * PI
+    if ay > ax:
+        a = 0.5 * PI - a
+    if x < 0.0:
+        a = PI - a
+    return math.copysign(a, y)
+
+
+@njit(fastmath=FAST)
+def _element_kinematics(n, x, twist, lambda_free, lam_0, lam_slope, mu, cb, sb, cp, sp, bd, xi, theta,
+                        u_p, u_t, u, alpha):
+    """One blade's elements: u_P, u_T (eqs. 3-4), |u| and the angle of attack theta + phi (eq. 5)
+    wrapped into [-pi, pi); lam_i = lam_0 + lam_slope x (eq. 6). Written to u_p, u_t, u, alpha."""
+    for j in range(n):
+        lam_i = lam_0 + lam_slope * x[j]
+        up, ut = element_velocities(lambda_free - lam_i, mu, cb, sb, cp, sp, bd, x[j], xi)
+        a = theta + twist[j] + atan2_poly(up, ut)
+        u_p[j] = up
+        u_t[j] = ut
+        u[j] = math.sqrt(up * up + ut * ut)
+        alpha[j] = a - TWO_PI * np.floor((a + PI) * (1.0 / TWO_PI))
+
+
 @njit
-def _blade_loads_compiled(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_drag, sect, out):
-    """The same integrals element by element: the compiled path (no temporaries)."""
+def _blade_loads_compiled(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_drag, sect, out, work):
+    """The same integrals as :func:`_blade_loads_vectorised`, blade by blade: the element kinematics
+    in one vectorised pass (scratch ``work``: 4 x elements), then the section coefficients and loads.
+    Tables on uniform grids (TABLE_UNIFORM) find their cells by arithmetic, other tables hunt
+    from the previous element's cell."""
     kind, a_lin, d_lin, alpha_grid, mach_grid, cl_tab, cd_tab = sect
     r = p[P_R]
     xi = p[P_XI]
@@ -171,11 +225,20 @@ def _blade_loads_compiled(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_dr
     mu = u[U_V] * math.cos(u[U_ALPHA_S]) / omega_r
     lambda_free = u[U_V] * math.sin(u[U_ALPHA_S]) / omega_r
     b = beta.shape[0]
+    n = x.shape[0]
     n_clamped = 0
+    na = alpha_grid.shape[0]
     nm = mach_grid.shape[0]
+    a_lo = alpha_grid[0]
     m_lo = mach_grid[0]
     m_hi = mach_grid[nm - 1]
+    inv_da = 1.0 / (alpha_grid[1] - alpha_grid[0])       # used for TABLE_UNIFORM only
+    inv_dm = 1.0 / (mach_grid[1] - mach_grid[0])
     mach_tip = omega_r / u[U_A_SOUND]       # Mach number of Omega R
+    u_p = work[0]
+    u_t = work[1]
+    uu = work[2]
+    alpha = work[3]
     ia = 0                      # table cells of the previous element (hunted from)
     jm = 0
     for i in range(b):
@@ -183,33 +246,37 @@ def _blade_loads_compiled(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_dr
         sp = math.sin(psi)
         cp = math.cos(psi)
         theta = u[U_THETA0] - u[U_A1] * cp - u[U_B1] * sp          # eq. 5
-        bd = beta_dot[i] / omega
         cb = math.cos(beta[i])
-        sb = math.sin(beta[i])
+        _element_kinematics(n, x, twist, lambda_free, s[S_LAM0], s[S_LAMS] * sp + s[S_LAMC] * cp, mu, cb,
+                            math.sin(beta[i]), cp, sp, beta_dot[i] / omega, xi, theta, u_p, u_t, uu, alpha)
         s_n = 0.0
         s_t = 0.0
         s_m = 0.0
         s_q = 0.0
-        for j in range(x.shape[0]):
-            lam_i = s[S_LAM0] + (s[S_LAMS] * sp + s[S_LAMC] * cp) * x[j]     # eq. 6
-            u_p, u_t = element_velocities(lambda_free - lam_i, mu, cb, sb, cp, sp, bd, x[j], xi)
-            mach = math.sqrt(u_p * u_p + u_t * u_t) * mach_tip
-            alpha = wrap_angle(theta + twist[j] + math.atan2(u_p, u_t))
-            # section_coefficients for one element, its table cells hunted from the previous element's
+        for j in range(n):
             if kind == LINEAR:
-                cl = a_lin * fold_angle(alpha)
+                cl = a_lin * fold_angle(alpha[j])
                 cd = d_lin
             else:
+                mach = uu[j] * mach_tip
                 if mach > m_hi:
                     n_clamped += 1
                 m = min(max(mach, m_lo), m_hi)
-                ia = hunt(alpha_grid, alpha, ia)
-                jm = hunt(mach_grid, m, jm)
-                fa = (alpha - alpha_grid[ia]) / (alpha_grid[ia + 1] - alpha_grid[ia])
-                fm = (m - mach_grid[jm]) / (mach_grid[jm + 1] - mach_grid[jm])
+                if kind == TABLE_UNIFORM:
+                    xa = (alpha[j] - a_lo) * inv_da
+                    ia = min(max(int(xa), 0), na - 2)
+                    fa = xa - ia
+                    xm = (m - m_lo) * inv_dm
+                    jm = min(int(xm), nm - 2)
+                    fm = xm - jm
+                else:
+                    ia = hunt(alpha_grid, alpha[j], ia)
+                    jm = hunt(mach_grid, m, jm)
+                    fa = (alpha[j] - alpha_grid[ia]) / (alpha_grid[ia + 1] - alpha_grid[ia])
+                    fm = (m - mach_grid[jm]) / (mach_grid[jm + 1] - mach_grid[jm])
                 cl = _bilinear(cl_tab, nm, ia, jm, fa, fm)
                 cd = _bilinear(cd_tab, nm, ia, jm, fa, fm)
-            f_n, f_t = element_loads(cl, cd, u_p, u_t, chord[j], w_lift[j], w_drag[j])
+            f_n, f_t = element_loads(cl, cd, u_p[j], u_t[j], chord[j], w_lift[j], w_drag[j])
             s_n += f_n
             s_t += f_t
             s_m += f_n * (x[j] - xi)
@@ -225,20 +292,21 @@ def _blade_loads_compiled(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_dr
 def step(p, u, s, beta, beta_dot, ring, x, chord, twist, w_lift, w_drag, sect):
     """Advance one case by one time step dt (sec. 2.2.1) and update its verdict."""
     b = beta.shape[0]
-    _step(p, u, s, beta, beta_dot, ring, x, chord, twist, w_lift, w_drag, sect, np.empty((b, 4)), np.empty(b))
+    _step(p, u, s, beta, beta_dot, ring, x, chord, twist, w_lift, w_drag, sect, np.empty((b, 4)), np.empty(b),
+          np.empty((4, x.shape[0])))
 
 
 @njit
-def _step(p, u, s, beta, beta_dot, ring, x, chord, twist, w_lift, w_drag, sect, loads, beta_ddot):
+def _step(p, u, s, beta, beta_dot, ring, x, chord, twist, w_lift, w_drag, sect, loads, beta_ddot, work):
     """:func:`step` with its scratch arrays given: loads (blades x 4: normal force (eq. 9), in-plane
-    force, flap moment, torque per blade) and beta_ddot (blades)."""
+    force, flap moment, torque per blade), beta_ddot (blades) and work (4 x elements)."""
     r = p[P_R]
     dt = p[P_DT]
     omega = s[S_OMEGA]
     b = beta.shape[0]
     if COMPILED:
         mu, lambda_free, n_clamped = _blade_loads_compiled(p, u, s, beta, beta_dot, x, chord, twist,
-                                                           w_lift, w_drag, sect, loads)
+                                                           w_lift, w_drag, sect, loads, work)
     else:
         mu, lambda_free, n_clamped = _blade_loads_vectorised(p, u, s, beta, beta_dot, x, chord, twist,
                                                              w_lift, w_drag, sect, loads)
@@ -486,10 +554,11 @@ def _march_one(p, u, s, beta, beta_dot, ring, t_stop, x, chord, twist, w_lift, w
     half = 0.5 * p[P_DT]
     loads = np.empty((beta.shape[0], 4))
     beta_ddot = np.empty(beta.shape[0])
+    work = np.empty((4, x.shape[0]))
     # In continuous (co-simulation) mode a steady rotor marches on; any other verdict freezes it.
     while ((s[S_STATUS] == RUNNING or (p[P_CONTINUOUS] > 0 and s[S_STATUS] == STEADY))
            and s[S_T] < t_stop - half):
-        _step(p, u, s, beta, beta_dot, ring, x, chord, twist, w_lift, w_drag, sect, loads, beta_ddot)
+        _step(p, u, s, beta, beta_dot, ring, x, chord, twist, w_lift, w_drag, sect, loads, beta_ddot, work)
 
 
 def march(p, inputs, state, beta, beta_dot, ring, t_stop, x, chord, twist, w_lift, w_drag, sect,

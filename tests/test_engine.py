@@ -257,8 +257,9 @@ print(json.dumps(out))
 
 
 def test_plain_numpy_path_agrees_with_the_compiled_one(linear_cfg):
-    """Without numba the engine runs the vectorised kernel (binary-search table lookup, whole arrays);
-    compiled, an element-by-element loop (cells hunted from the previous element). Both must give
+    """Without numba the engine runs the vectorised kernel (binary-search table lookup, whole arrays,
+    numpy's arctan2); compiled, a blade-by-blade loop (a polynomial atan2, table cells found by
+    arithmetic on the table resampled onto uniform grids). Both must give
     the same results, to rounding (the sums run in another order), for the linear section and for
     the NACA 0012 table at mu ~ 1 (reversed flow, Mach up to the table's end)."""
     env = dict(os.environ, ROTOR_FMU_NO_NUMBA="1")

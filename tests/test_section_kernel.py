@@ -7,10 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from rotor_fmu.airfoil import Section, load_table, section_coefficients
+from rotor_fmu import tsm
+from rotor_fmu.airfoil import TABLE, TABLE_UNIFORM, Section, load_table, section_coefficients, uniform_grid
 from rotor_fmu.c81 import read_c81
 from rotor_fmu.jit import njit
 from rotor_fmu.rotor import load_config
+from rotor_fmu.simulation import CaseInputs, Simulation
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +49,7 @@ def test_table_lookup_matches_the_c81_blocks(table):
 
 @njit
 def _one_at_a_time(alpha, mach, kind, a, d, ag, mg, cl_tab, cd_tab):
-    """The kernel specialised for scalars, as the compiled engine calls it, element by element."""
+    """section_coefficients specialised for scalars, one element at a time."""
     cl = np.empty(alpha.size)
     cd = np.empty(alpha.size)
     clamped = np.empty(alpha.size, dtype=np.bool_)
@@ -74,3 +76,53 @@ def test_mach_beyond_the_table_is_clamped_and_reported(table):
     cl_hi, cd_hi, n = table.coefficients([3.0, 3.0], [1.2, 1.5])
     assert n == 1
     assert cl_hi[0] == cl_hi[1] and cd_hi[0] == cd_hi[1]
+
+
+def test_polynomial_atan2_is_within_an_ulp_of_the_library():
+    """The compiled element loop's atan2 (a polynomial, so that the loop vectorises) against
+    math.atan2: random angles over 12 decades of |y|/|x|, the axes, the octant boundaries and
+    signed zeros; at most 1 ulp of the result apart (2 ulp allowed for the rounding of pi - a)."""
+    rng = np.random.default_rng(5)
+    y = rng.normal(size=20000) * 10.0 ** rng.uniform(-6, 6, 20000)
+    x = rng.normal(size=20000) * 10.0 ** rng.uniform(-6, 6, 20000)
+    t8 = math.tan(math.pi / 8)
+    special = [(0.0, 1.0), (0.0, -1.0), (-0.0, -1.0), (1.0, 0.0), (-1.0, 0.0), (0.0, 0.0), (1.0, 1.0),
+               (-1.0, -1.0), (t8, 1.0), (np.nextafter(t8, 1), 1.0), (1.0, t8), (1e-300, 1.0), (1.0, -1e-300)]
+    y = np.concatenate([y, [a for a, _ in special]])
+    x = np.concatenate([x, [b for _, b in special]])
+    ref = np.array([math.atan2(a, b) for a, b in zip(y, x)])
+    got = np.array([tsm.atan2_poly(a, b) for a, b in zip(y, x)])
+    assert np.all(np.abs(got - ref) <= 2 * np.spacing(np.abs(ref)))
+    assert np.all(np.signbit(got) == np.signbit(ref))
+
+
+def test_uniform_grid_holds_every_node_or_is_refused():
+    nodes = np.array([-180.0, -170.0, -5.5, 0.0, 2.0, 12.5, 180.0])
+    grid = uniform_grid(nodes)
+    assert grid[1] - grid[0] == pytest.approx(0.5) and np.all(np.isin(nodes, grid))
+    assert uniform_grid(np.array([0.0, 1.0 / 3.0, 1.0])) is None        # no grid of <= 4000 points
+
+
+def test_engine_on_the_resampled_table_equals_the_hunted_original(table):
+    """The compiled engine reads a table on uniform grids by arithmetic (kind TABLE_UNIFORM, the
+    table resampled onto grids that hold every node) and any other table by hunting its cells.
+    Resampled, the bilinear interpolant is the same, so the blade loads agree to rounding, here at
+    mu ~ 1 with reversed flow and elements beyond the table's last Mach (1e-16 in the cell
+    fractions, up to 1e-11 after the cancellations in the blade sums of torque and flap moment)."""
+    cfg = load_config()
+    sim = Simulation([CaseInputs(theta0_deg=-6.0, b1_deg=-8.0, alpha_s_deg=4.0, v_fts=600.0)], cfg)
+    sim.advance(1.0)
+    x, chord, twist, w_lift, w_drag, sect = sim.kernel_args()
+    assert sect[0] == TABLE_UNIFORM and sect[3].size == 361 and sect[4].size == 13
+    hunted = (TABLE, 0.0, 0.0, table.alpha_rad, table.mach, table.cl.ravel(), table.cd.ravel())
+    loads = {}
+    for name, s in (("uniform", sect), ("hunted", hunted)):
+        out = np.empty((sim.blades, 4))
+        state = sim.state[0].copy()
+        state[tsm.S_OMEGA] *= 1.5       # advancing tip beyond Mach 1.2
+        *_, n_clamped = tsm._blade_loads_compiled(sim.params, sim.inputs[0], state, sim.beta[0],
+                                                  sim.beta_dot[0], x, chord, twist, w_lift, w_drag, s, out,
+                                                  np.empty((4, x.size)))
+        loads[name] = (out, n_clamped)
+    assert loads["uniform"][1] == loads["hunted"][1] > 0
+    np.testing.assert_allclose(loads["uniform"][0], loads["hunted"][0], rtol=1e-10, atol=1e-9)
