@@ -48,13 +48,13 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import operator
 import re
 import threading
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
 
-import numpy as np
 from pythonfmu import (
     Boolean,
     DefaultExperiment,
@@ -72,7 +72,7 @@ from . import __version__, tsm
 from .errors import RotorFmuError
 from .fmu_entry import state_from_bytes, state_to_bytes
 from .rotor import RotorConfig, config_from_dict, load_config
-from .simulation import CaseInputs, Simulation
+from .simulation import REVOLUTION_KEYS, STEP_KEYS, CaseInputs, Simulation
 from .units import DEG, FT_M, HP_FTLBFS, LBF_N, RPM, SLUG_KG
 
 MODEL_NAME = "AutorotatingRotor"
@@ -250,10 +250,11 @@ OUTPUTS = (
 
 VARIABLES = INPUTS + PARAMETERS + OUTPUTS
 _REAL_OUTPUTS = tuple(v for v in OUTPUTS if v.type == "Real")
-# outputs that change every step and are one engine state entry each (as in Simulation.instantaneous)
-_STATE_OUTPUTS = (("thrust", tsm.S_THRUST), ("torque", tsm.S_TORQUE), ("mu", tsm.S_MU),
-                  ("lambda", tsm.S_LAMBDA), ("CT", tsm.S_CT), ("hub_Fx", tsm.S_FX), ("hub_Fy", tsm.S_FY),
-                  ("hub_Fz", tsm.S_FZ), ("hub_Mx", tsm.S_MX), ("hub_My", tsm.S_MY))
+_DISCRETE_OUTPUTS = tuple(v for v in OUTPUTS if v.type != "Real")
+_DIVERGED, _VERDICT, _MACH_CLAMPED = 1, 2, 3       # in _DISCRETE_OUTPUTS (steady first)
+_OUTPUT_NAMES = tuple(v.name for v in _REAL_OUTPUTS + _DISCRETE_OUTPUTS)
+# the Real outputs in their order from Simulation.step_values + Simulation.revolution_values
+_REAL_ORDER = operator.itemgetter(*((STEP_KEYS + REVOLUTION_KEYS).index(v.key) for v in _REAL_OUTPUTS))
 
 # The default inputs: a case that settles into steady autorotation (seed Table 1 rotor).
 DEFAULT_INPUTS = {"theta0": 0.0, "B1": 0.0, "A1": 0.0, "alpha_s": 10.0, "V": 200.0}
@@ -361,15 +362,21 @@ class AutorotatingRotor(Fmi2Slave):
         self._values = dict(DEFAULT_INPUTS, rho=float(air["density_slugft3"]),
                             speed_of_sound=float(air["speed_of_sound_fts"]))
         self._values.update(_parameter_defaults(self._base))
-        self._outputs = {v.name: 0.0 for v in _REAL_OUTPUTS}
-        self._outputs.update(steady=False, diverged=False, verdict=0, mach_clamped=0)
-        self._outputs.update(rpm=float(self._values["criteria.initial_rpm"]),
-                             Omega=float(self._values["criteria.initial_rpm"]) * RPM)
+        # the outputs, in variable order: what get_real, get_boolean and get_integer index
+        rpm0 = float(self._values["criteria.initial_rpm"])
+        self._real_out = [{"rpm": rpm0, "Omega": rpm0 * RPM}.get(v.name, 0.0) for v in _REAL_OUTPUTS]
+        self._discrete_out = [False, False, 0, 0]
+        self._out_pos: dict[str, dict[int, int]] = {"Real": {}, "Boolean": {}, "Integer": {}}   # vr -> index
+        self._input_names: dict[int, str] = {}      # vr -> name
         self._sim: Simulation | None = None
         self._sim_params: dict | None = None
         self._applied: CaseInputs | None = None
         self._inputs_dirty = True          # an input was set since the last step
-        self._revolution_key = None        # (revolutions, status, inputs) of the last full output update
+        self._accepted: tuple | None = None     # the input values _applied was checked from
+        self._revolution_key = None        # (revolutions, status) of the last revolution values
+        self._revolution: list | None = None       # Simulation.revolution_values then
+        self._mach_limited = False         # the section has a last Mach (a table)
+        self._half_dt = 0.0                # how far the engine clock may be from the host's
         self._t0 = 0.0
         self._started = False          # the engine clock's origin is fixed by the first step
         self._config_error: str | None = None
@@ -382,7 +389,9 @@ class AutorotatingRotor(Fmi2Slave):
     def _register(self, v: Variable):
         cls = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}[v.type]
         if v.causality == "output":
-            getter = partial(self._outputs.__getitem__, v.name)
+            values, i = ((self._real_out, _REAL_OUTPUTS.index(v)) if v.type == "Real"
+                         else (self._discrete_out, _DISCRETE_OUTPUTS.index(v)))
+            getter = partial(values.__getitem__, i)
             variability = Fmi2Variability.continuous if v.type == "Real" else Fmi2Variability.discrete
             var = cls(v.name, causality=Fmi2Causality.output, variability=variability,
                       initial=Fmi2Initial.calculated, description=v.description, getter=getter)
@@ -396,6 +405,46 @@ class AutorotatingRotor(Fmi2Slave):
                       getter=partial(self._values.__getitem__, v.name),
                       setter=partial(self._set_parameter, v.name))
         self.register_variable(var, nested=False)
+        if v.causality == "output":
+            self._out_pos[v.type][var.value_reference] = i
+        elif v.causality == "input":
+            self._input_names[var.value_reference] = v.name
+
+    # pythonfmu's get_* and set_* call one getter or setter per variable; these read the outputs
+    # straight from their lists and set the inputs straight into their dict. Anything else
+    # (parameters, a value reference of another type: TypeError) goes to pythonfmu's own.
+    def get_real(self, vrs):
+        values, positions = self._real_out, self._out_pos["Real"]
+        try:
+            return [values[positions[vr]] for vr in vrs]
+        except KeyError:
+            return super().get_real(vrs)
+
+    def get_boolean(self, vrs):
+        values, positions = self._discrete_out, self._out_pos["Boolean"]
+        try:
+            return [values[positions[vr]] for vr in vrs]
+        except KeyError:
+            return super().get_boolean(vrs)
+
+    def get_integer(self, vrs):
+        values, positions = self._discrete_out, self._out_pos["Integer"]
+        try:
+            return [values[positions[vr]] for vr in vrs]
+        except KeyError:
+            return super().get_integer(vrs)
+
+    def set_real(self, vrs, values):
+        """What _set_input does for each input; anything else as pythonfmu's (which sets the values
+        before the first one it cannot set, then raises)."""
+        names = self._input_names
+        try:
+            updates = [(names[vr], x) for vr, x in zip(vrs, values)]
+        except KeyError:
+            return super().set_real(vrs, values)
+        if updates:
+            self._values.update(updates)
+            self._inputs_dirty = True
 
     def _set_input(self, name, value):
         self._values[name] = value
@@ -471,8 +520,10 @@ class AutorotatingRotor(Fmi2Slave):
             self._config_error = _fmu_message(exc)
             self.log(self._config_error, Fmi2Status.error)
             return
-        self._sim, self._sim_params, self._applied = sim, params, default
+        self._sim, self._sim_params, self._applied, self._accepted = sim, params, default, None
         self._inputs_dirty, self._revolution_key = True, None
+        self._mach_limited = math.isfinite(sim.section.mach_max)
+        self._half_dt = 0.5 * cfg.criteria.dt_s
         _warm_up(sim)
         self._update_outputs()
 
@@ -497,46 +548,56 @@ class AutorotatingRotor(Fmi2Slave):
             return None, f"inputs: {exc}"
 
     def _do_step(self, t, h) -> bool:
-        self._ensure_sim()
-        if self._config_error is not None:
-            self.log(f"no step: {self._config_error}", Fmi2Status.discard)
-            return False
+        sim = self._sim
+        if sim is None:
+            self._ensure_sim()
+            sim = self._sim
+            if sim is None:
+                self.log(f"no step: {self._config_error}", Fmi2Status.discard)
+                return False
         if not (math.isfinite(t) and math.isfinite(h) and h >= 0.0):
             self.log(f"do_step(currentCommunicationPoint = {t!r}, communicationStepSize = {h!r}): "
                      "expected finite values and a step size >= 0", Fmi2Status.discard)
             return False
-        sim = self._sim
         if not self._started:
             self._t0, self._started = t, True
         if self._inputs_dirty:
-            case, problem = self._check_inputs()
-            if problem is not None:
-                self.log(f"step at t = {t:g} s discarded: {problem}", Fmi2Status.discard)
-                return False
-            if case != self._applied:
-                sim.set_case(0, case)        # acts from the next engine step (seed sec. 2.2.1 marching)
-                self._applied = case
+            vals = self._values
+            raw = tuple([vals[name] for name in _INPUT_LIMITS])
+            # the values of the last check that passed, set again (hosts set inputs every step), pass
+            # again; a bool equal to one of them (True == 1.0) would not
+            if raw != self._accepted or bool in map(type, raw):
+                case, problem = self._check_inputs()
+                if problem is not None:
+                    self.log(f"step at t = {t:g} s discarded: {problem}", Fmi2Status.discard)
+                    return False
+                if case != self._applied:
+                    sim.set_case(0, case)    # acts from the next engine step (seed sec. 2.2.1 marching)
+                    self._applied, self._revolution_key = case, None
+                self._accepted = raw
             self._inputs_dirty = False
-        case = self._applied
-        t_engine = float(sim.state[0, tsm.S_T])
-        if abs(t - self._t0 - t_engine) > 0.5 * sim.cfg.criteria.dt_s and not self._frozen():
+        row = sim.state[0]
+        t_engine = float(row[tsm.S_T])
+        if abs(t - self._t0 - t_engine) > self._half_dt and not self._frozen():
             self.log(f"do_step at t = {t:g} s but the engine is at t = {self._t0 + t_engine:g} s: it marches "
                      f"on to t + h = {t + h:g} s", Fmi2Status.warning)
-        check_mach = not self._values["clamp_mach"] and math.isfinite(sim.section.mach_max)
-        before = sim.snapshot() if check_mach else None
-        clamped_before = sim.state[0, tsm.S_N_CLAMPED]
+        check_mach = self._mach_limited and not self._values["clamp_mach"]
+        if check_mach:
+            sim.checkpoint()
+            clamped_before = row[tsm.S_N_CLAMPED]
         sim.advance(t + h - self._t0)
-        if check_mach and sim.state[0, tsm.S_N_CLAMPED] > clamped_before:
-            sim.restore(before)
-            self.log(self._mach_message(t, case), Fmi2Status.discard)
+        s = row.tolist()
+        if check_mach and s[tsm.S_N_CLAMPED] > clamped_before:
+            sim.rewind()
+            self.log(self._mach_message(t, self._applied), Fmi2Status.discard)
             return False
-        self._update_outputs()
+        self._update_outputs(s)
         return True
 
     def _frozen(self) -> bool:
         """The engine no longer marches: a failure verdict, or any verdict with stop_at_verdict."""
-        verdict = self._outputs["verdict"]
-        return self._outputs["diverged"] or (bool(self._sim_params["stop_at_verdict"]) and verdict != 0)
+        out = self._discrete_out
+        return out[_DIVERGED] or (bool(self._sim_params["stop_at_verdict"]) and out[_VERDICT] != 0)
 
     def _mach_message(self, t, case: CaseInputs) -> str:
         r = self._sim.cfg.rotor.radius_ft
@@ -548,43 +609,35 @@ class AutorotatingRotor(Fmi2Slave):
                 f"rpm = {omega / RPM:.1f}, speed_of_sound = {case.speed_of_sound_fts:g} ft/s); "
                 "set clamp_mach = true to clamp to the table's last Mach instead")
 
-    def _update_outputs(self):
-        """The outputs after a step. The revolution values (averages, flapping harmonics, lift and drag,
-        which also depend on alpha_s and V) come from Simulation.instantaneous whenever a revolution
-        has completed, the inputs have changed or the status has; in between only the per-step values
-        change, and they are read from the engine state exactly as Simulation.instantaneous reads them
-        (Simulation.instantaneous costs some 50 us, as much as five engine steps)."""
+    def _update_outputs(self, s: list | None = None):
+        """The outputs after a step (s: the engine's state row as a list): Simulation.step_values, and
+        Simulation.revolution_values (averages, flapping harmonics, lift and drag, which also depend
+        on alpha_s and V), computed again only when a revolution has completed, the inputs have
+        changed or the status has."""
         sim = self._sim
-        row = sim.state[0]
-        key = (row[tsm.S_RING_N], row[tsm.S_STATUS], self._applied)
-        out = self._outputs
-        if key != self._revolution_key:
+        if s is None:
+            s = sim.state[0].tolist()
+        key = (s[tsm.S_RING_N], s[tsm.S_STATUS])
+        changed = key != self._revolution_key
+        if changed:
             self._revolution_key = key
-            inst = sim.instantaneous(0)
-            inst["beta_1_deg"] = inst["beta_deg"][0]
-            for v in _REAL_OUTPUTS:
-                x = inst[v.key]
-                if math.isfinite(x):
-                    out[v.name] = float(x)
-        else:
-            s = row.tolist()
-            omega = s[tsm.S_OMEGA]
-            fast = ((("Omega", omega), ("rpm", omega / RPM),
-                     ("azimuth", float(np.mod(row[tsm.S_PSI], 2 * np.pi) / DEG)),
-                     ("beta_1", float(sim.beta[0, 0] / DEG)))
-                    + tuple((name, s[i]) for name, i in _STATE_OUTPUTS))
-            for name, x in fast:
-                if math.isfinite(x):
-                    out[name] = x
-        status = tsm.STATUS_NAMES[int(row[tsm.S_STATUS])]
-        out["verdict"] = VERDICT_CODES[status]
-        out["steady"] = status == "steady"
-        out["diverged"] = status in FAILURES
-        out["mach_clamped"] = int(row[tsm.S_N_CLAMPED])
+            self._revolution = sim.revolution_values(0, s)
+        new = _REAL_ORDER(sim.step_values(0, s) + self._revolution)
+        out = self._real_out
+        if math.isfinite(sum(new)):         # a finite sum: every value is finite
+            out[:] = new
+        else:                               # a value that is not finite keeps the last finite one
+            out[:] = [x if math.isfinite(x) else last for x, last in zip(new, out)]
+        self._discrete_out[_MACH_CLAMPED] = int(s[tsm.S_N_CLAMPED])
+        if not changed:
+            return
+        status = tsm.STATUS_NAMES[int(s[tsm.S_STATUS])]
+        self._discrete_out[:_MACH_CLAMPED] = (status == "steady", status in FAILURES, VERDICT_CODES[status])
         if status != self._reported:
             if status in FAILURES:
-                self.log(f"{status.replace('_', ' ')} at t = {self._t0 + row[tsm.S_T]:.3f} s "
-                         f"(rpm {out['rpm']:.1f}, beta_1 {out['beta_1']:.2f} deg): the rotor is frozen, "
+                o = self._outputs_dict()
+                self.log(f"{status.replace('_', ' ')} at t = {self._t0 + s[tsm.S_T]:.3f} s "
+                         f"(rpm {o['rpm']:.1f}, beta_1 {o['beta_1']:.2f} deg): the rotor is frozen, "
                          "diverged = true", Fmi2Status.warning)
             self._reported = status
 
@@ -599,9 +652,12 @@ class AutorotatingRotor(Fmi2Slave):
             pass
 
     # ---- FMU state: the whole engine state and this instance's own
+    def _outputs_dict(self) -> dict:
+        return dict(zip(_OUTPUT_NAMES, self._real_out + self._discrete_out))
+
     def _get_fmu_state(self):
         try:
-            return {"values": dict(self._values), "outputs": dict(self._outputs),
+            return {"values": dict(self._values), "outputs": self._outputs_dict(),
                     "applied": dataclasses.asdict(self._applied) if self._applied else None,
                     "t0": self._t0, "started": self._started, "reported": self._reported,
                     "sim": self._sim.snapshot() if self._sim is not None else None}
@@ -627,8 +683,11 @@ class AutorotatingRotor(Fmi2Slave):
                 snap["cases"] = [CaseInputs(**c) if isinstance(c, dict) else c for c in snap["cases"]]
                 self._sim.restore(snap)
             self._applied = CaseInputs(**state["applied"]) if state["applied"] else None
+            self._accepted = None
             self._t0, self._started, self._reported = state["t0"], state["started"], state["reported"]
-            self._outputs.update(state["outputs"])
+            outputs = state["outputs"]
+            self._real_out[:] = [outputs[v.name] for v in _REAL_OUTPUTS]
+            self._discrete_out[:] = [outputs[v.name] for v in _DISCRETE_OUTPUTS]
             self._inputs_dirty, self._revolution_key = True, None
         except Exception as exc:    # noqa: BLE001
             self._fail(f"fmi2SetFMUstate failed: {exc}")

@@ -98,6 +98,19 @@ class CaseResult:
         return out
 
 
+# Simulation.instantaneous's values that change every step, in the order of Simulation.step_values,
+# and those of the last completed revolution (sec. 2.2.2), in the order of Simulation.revolution_values
+STEP_KEYS = ("omega_rad_s", "rpm", "azimuth_deg", "thrust_lbf", "torque_lbft", "mu", "lambda", "ct",
+             "beta_1_deg", "hub_fx_lbf", "hub_fy_lbf", "hub_fz_lbf", "hub_mx_lbft", "hub_my_lbft",
+             "hub_mz_lbft")
+REVOLUTION_KEYS = ("thrust_avg_lbf", "lift_lbf", "drag_lbf", "lift_to_drag", "torque_avg_lbft", "power_hp",
+                   "beta_max_deg", "beta_min_deg", "a0_deg", "a1_deg", "b1_deg")
+# REVOLUTION_KEYS under the names of the CaseResult fields
+_RESULT_KEYS = tuple({"thrust_avg_lbf": "thrust_lbf", "torque_avg_lbft": "torque_lbft"}.get(k, k)
+                     for k in REVOLUTION_KEYS)
+_TWO_PI = 2.0 * math.pi
+
+
 def _profile_at(profile, x):
     if isinstance(profile, tuple):
         r, v = np.array(profile, dtype=float).T
@@ -194,6 +207,8 @@ class Simulation:
         self.beta = np.zeros((nc, self.blades))
         self.beta_dot = np.zeros((nc, self.blades))
         self.ring = np.zeros((nc, tsm.N_RING, 4))
+        self._t_stop = np.zeros(nc)
+        self._checkpoint = None
 
     # ---- marching
     def kernel_args(self):
@@ -204,10 +219,16 @@ class Simulation:
         return self._kernel_args
 
     def advance(self, t_stop_s: float | np.ndarray):
-        """March every running case until its verdict or t_stop_s (simulated seconds)."""
-        t_stop = np.broadcast_to(np.asarray(t_stop_s, dtype=float), (len(self.cases),)).copy()
-        tsm.march(self.params, self.inputs, self.state, self.beta, self.beta_dot, self.ring, t_stop,
-                  *self.kernel_args(), parallel=self.parallel)
+        """March every running case until its verdict or t_stop_s (simulated seconds: one for all
+        cases, or one per case)."""
+        t_stop = self._t_stop
+        t_stop[...] = t_stop_s
+        args = (self.params, self.inputs, self.state, self.beta, self.beta_dot, self.ring, t_stop,
+                *self.kernel_args())
+        if self.parallel:
+            tsm.march(*args, parallel=True)
+        else:       # what tsm.march does then, without its wrapper (the FMU's every step)
+            tsm._march_serial(*args)
 
     def run(self, progress=None, chunk_s: float = 1.0) -> list[CaseResult]:
         """March until every case has its verdict (t_max at the latest)."""
@@ -258,69 +279,67 @@ class Simulation:
             getattr(self, key)[...] = snap[key]
         self.cases = list(snap["cases"])
 
+    def checkpoint(self) -> None:
+        """Keep what marching changes (state, beta, beta_dot, ring) in buffers of its own, for
+        :meth:`rewind`: a cheap snapshot for a step that may be taken back (inputs and cases are
+        not kept)."""
+        saved = self._checkpoint
+        if saved is None:
+            self._checkpoint = (self.state.copy(), self.beta.copy(), self.beta_dot.copy(), self.ring.copy())
+        else:               # [...] = is some 3x faster than np.copyto on arrays this small
+            saved[0][...] = self.state
+            saved[1][...] = self.beta
+            saved[2][...] = self.beta_dot
+            saved[3][...] = self.ring
+
+    def rewind(self) -> None:
+        """Back to the last :meth:`checkpoint`."""
+        self.state[...], self.beta[...], self.beta_dot[...], self.ring[...] = self._checkpoint
+
     def instantaneous(self, i: int = 0) -> dict:
         """Case i now: instantaneous values of the last step and averages of the last revolution.
         Shaft axes: x forward, y starboard, z down; beta positive up; torque positive driving."""
-        s = self.state[i]
-        case = self.cases[i]
-        rev = self._last_revolution(i)
-        return {
-            "t_s": float(s[tsm.S_T]),
-            "omega_rad_s": float(s[tsm.S_OMEGA]),
-            "rpm": float(s[tsm.S_OMEGA] / RPM),
-            "azimuth_deg": float(np.mod(s[tsm.S_PSI], 2 * np.pi) / DEG),
-            "thrust_lbf": float(s[tsm.S_THRUST]),
-            "torque_lbft": float(s[tsm.S_TORQUE]),
-            "thrust_avg_lbf": rev["thrust_lbf"],
-            "lift_lbf": rev["lift_lbf"],
-            "drag_lbf": rev["drag_lbf"],
-            "lift_to_drag": rev["lift_to_drag"],
-            "torque_avg_lbft": rev["torque_lbft"],
-            "power_hp": rev["power_hp"],
-            "mu": float(s[tsm.S_MU]),
-            "lambda": float(s[tsm.S_LAMBDA]),
-            "ct": float(s[tsm.S_CT]),
+        s = self.state[i].tolist()
+        out = {"t_s": s[tsm.S_T]}
+        out.update(zip(STEP_KEYS, self.step_values(i, s)))
+        out.update(zip(REVOLUTION_KEYS, self.revolution_values(i, s)))
+        out.update({
             "beta_deg": (self.beta[i] / DEG).tolist(),
-            "beta_max_deg": rev["beta_max_deg"],
-            "beta_min_deg": rev["beta_min_deg"],
-            "a0_deg": rev["a0_deg"],
-            "a1_deg": rev["a1_deg"],
-            "b1_deg": rev["b1_deg"],
-            "hub_fx_lbf": float(s[tsm.S_FX]),
-            "hub_fy_lbf": float(s[tsm.S_FY]),
-            "hub_fz_lbf": float(s[tsm.S_FZ]),
-            "hub_mx_lbft": float(s[tsm.S_MX]),
-            "hub_my_lbft": float(s[tsm.S_MY]),
-            "hub_mz_lbft": 0.0,    # a free-wheeling rotor passes no shaft torque to the airframe
             "status": tsm.STATUS_NAMES[int(s[tsm.S_STATUS])],
-            "v_fts": case.v_fts,
+            "v_fts": self.cases[i].v_fts,
             "mach_clamped_elements": int(s[tsm.S_N_CLAMPED]),
             "revolutions": int(s[tsm.S_RING_N]),
-        }
+        })
+        return out
 
-    def _last_revolution(self, i: int) -> dict:
-        """Averages of case i's last completed revolution and what sec. 2.2.2 derives from them."""
-        s = self.state[i]
+    def step_values(self, i: int = 0, row: list | None = None) -> list:
+        """Case i's values of STEP_KEYS. row: its state row as a list (state[i].tolist()), when
+        the caller has it."""
+        s = self.state[i].tolist() if row is None else row
+        omega = s[tsm.S_OMEGA]
+        return [omega, omega / RPM, s[tsm.S_PSI] % _TWO_PI / DEG, s[tsm.S_THRUST], s[tsm.S_TORQUE],
+                s[tsm.S_MU], s[tsm.S_LAMBDA], s[tsm.S_CT], float(self.beta[i, 0]) / DEG,
+                s[tsm.S_FX], s[tsm.S_FY], s[tsm.S_FZ], s[tsm.S_MX], s[tsm.S_MY],
+                0.0]    # a free-wheeling rotor passes no shaft torque to the airframe
+
+    def revolution_values(self, i: int = 0, row: list | None = None) -> list:
+        """Case i's values of REVOLUTION_KEYS: the averages of its last completed revolution and
+        what sec. 2.2.2 derives from them (row as in :meth:`step_values`)."""
+        s = self.state[i].tolist() if row is None else row
         case = self.cases[i]
-        t_ave = float(s[tsm.L_THRUST])
-        b_max, b_min = float(s[tsm.L_BMAX]), float(s[tsm.L_BMIN])
+        t_ave = s[tsm.L_THRUST]
+        b_max, b_min = s[tsm.L_BMAX], s[tsm.L_BMIN]
         # sec. 2.2.2: the thrust tilts back by half the flapping range
         alpha_t = case.alpha_s_deg * DEG + 0.5 * (b_max - b_min)
         lift = t_ave * math.cos(alpha_t)
         drag = t_ave * math.sin(alpha_t)
-        return {
-            "thrust_lbf": t_ave,
-            "lift_lbf": lift,
-            "drag_lbf": drag,
-            "lift_to_drag": lift / drag if drag != 0 else float("inf"),
-            "power_hp": drag * case.v_fts / HP_FTLBFS,
-            "torque_lbft": float(s[tsm.L_TORQUE]),
-            "beta_max_deg": b_max / DEG,
-            "beta_min_deg": b_min / DEG,
-            "a0_deg": float(s[tsm.L_A0] / DEG),
-            "a1_deg": float(s[tsm.L_A1] / DEG),
-            "b1_deg": float(s[tsm.L_B1] / DEG),
-        }
+        return [t_ave, lift, drag, lift / drag if drag != 0 else float("inf"), s[tsm.L_TORQUE],
+                drag * case.v_fts / HP_FTLBFS, b_max / DEG, b_min / DEG, s[tsm.L_A0] / DEG,
+                s[tsm.L_A1] / DEG, s[tsm.L_B1] / DEG]
+
+    def _last_revolution(self, i: int) -> dict:
+        """:meth:`revolution_values` under the names of CaseResult."""
+        return dict(zip(_RESULT_KEYS, self.revolution_values(i)))
 
     # ---- results
     def results(self) -> list[CaseResult]:

@@ -34,6 +34,7 @@ from fmpy.fmi1 import FMICallException  # noqa: E402
 from fmpy.fmi2 import FMU2Slave, fmi2Discard  # noqa: E402
 
 from rotor_fmu import fmu as fmu_module  # noqa: E402
+from rotor_fmu import tsm  # noqa: E402
 from rotor_fmu.fmu_batch import capturing_callbacks  # noqa: E402
 from rotor_fmu.fmu_build import build_fmu  # noqa: E402
 from rotor_fmu.rotor import load_config  # noqa: E402
@@ -488,6 +489,101 @@ def test_mach_beyond_the_table_discards_unless_clamped(built, tmp_path):
     assert out["mach_clamped"] > 0 and out["rpm"] != pytest.approx(470.0, rel=1e-12)
     inst.free()
     clamped.free()
+
+
+def _fmu_state(inst) -> dict:
+    """The instance's whole FMU state, through fmi2SerializeFMUstate."""
+    from rotor_fmu.fmu_entry import state_from_bytes
+
+    state = inst.fmu.getFMUstate()
+    data = bytes(inst.fmu.serializeFMUstate(state))
+    inst.fmu.freeFMUstate(state)
+    return state_from_bytes(data)
+
+
+def test_a_mach_discard_within_a_step_leaves_the_state_where_the_step_began(built, tmp_path):
+    """A table that stops at Mach 0.9; theta0 = 2 deg spins the rotor up until the advancing tip
+    passes it at about 1 s. The communication step from 0.8 s to 1.3 s reaches that after
+    revolutions have closed (ring buffer and revolution averages written): it is discarded and the
+    whole FMU state is bit for bit the one of 0.8 s; with speed_of_sound raised the run goes on
+    exactly as that of an instance that never tried the step."""
+    table = _tiny_table(tmp_path / "mach09.c81", 0.9)
+    params, inputs = {"airfoil.table": str(table)}, {"theta0": 2.0}
+    cfg = rotor_for_tests().replace(airfoil={"table": str(table)})
+    sim = native(cfg, CaseInputs(2.0, 0.0, 10.0, 200.0))        # where the engine first clamps
+    sim.advance(0.8)
+    revolutions = sim.state[0, tsm.S_RING_N]
+    while sim.state[0, tsm.S_N_CLAMPED] == 0:
+        sim.advance(sim.state[0, tsm.S_T] + DT)
+    assert 0.9 < sim.state[0, tsm.S_T] < 1.3 and sim.state[0, tsm.S_RING_N] >= revolutions + 1
+
+    inst = Instance(built, params=params, inputs=inputs)
+    ref = Instance(built, name="ref", params=params, inputs=inputs)
+    for k in range(80):
+        inst.step(k * 0.01, 0.01)
+        ref.step(k * 0.01, 0.01)
+    before, outputs = _fmu_state(inst), inst.outputs()
+    with pytest.raises(FMICallException) as info:
+        inst.step(0.8, 0.5)
+    assert info.value.status == fmi2Discard
+    assert any("Mach number beyond the airfoil table" in m for s, _, m in inst.messages if s == fmi2Discard)
+    after = _fmu_state(inst)
+    for key in ("state", "beta", "beta_dot", "ring", "inputs"):
+        assert after["sim"][key].tobytes() == before["sim"][key].tobytes(), key
+    assert {k: v for k, v in after.items() if k != "sim"} == {k: v for k, v in before.items() if k != "sim"}
+    assert inst.outputs() == outputs and outputs["mach_clamped"] == 0
+    for fmu in (inst, ref):
+        fmu.set(speed_of_sound=1400.0)
+        fmu.step(0.8, 0.5)
+    assert inst.outputs() == ref.outputs() and inst.outputs()["mach_clamped"] == 0
+    inst.free()
+    ref.free()
+
+
+def test_the_getters_give_what_pythonfmus_give(built):
+    """The slave's own get_real, get_integer and get_boolean (the outputs read straight from their
+    lists) give, for every variable and mix of them, what pythonfmu's Fmi2Slave methods give (one
+    getter per variable), and fail as they do (TypeError) on a value reference of another type."""
+    from pythonfmu import Fmi2Slave
+
+    slave = fmu_module.AutorotatingRotor(instance_name="py", resources=str(Path(built[2]) / "resources"))
+    vr = {v.name: v.value_reference for v in slave.vars.values()}
+    slave.setup_experiment(0.0)
+    slave.enter_initialization_mode()
+    slave.set_real([vr["theta0"], vr["criteria.steady_window_s"]], [1.5, 1.0])
+    slave.exit_initialization_mode()
+    for k in range(30):
+        assert slave.do_step(k * 0.01, 0.01)
+    by_type = {}
+    for ref, var in slave.vars.items():
+        by_type.setdefault(type(var).__name__, []).append(ref)
+    for type_name, method in (("Real", "get_real"), ("Integer", "get_integer"), ("Boolean", "get_boolean"),
+                              ("String", "get_string")):
+        refs = by_type[type_name]
+        for ask in (refs, refs[::-1], refs[-2:] + refs[:2], []):
+            ours, base = getattr(slave, method)(ask), getattr(Fmi2Slave, method)(slave, ask)
+            assert ours == base and [type(x) for x in ours] == [type(x) for x in base], (method, ask)
+        for other, other_refs in by_type.items():
+            if other != type_name:
+                for ask in ([other_refs[-1]], refs + [other_refs[0]]):
+                    with pytest.raises(TypeError, match=f"is not of type {type_name}"):
+                        getattr(slave, method)(ask)
+    assert slave.get_real([vr["theta0"], vr["rpm"], vr["criteria.steady_window_s"]])[::2] == [1.5, 1.0]
+    # set_real as pythonfmu's: the values before one of another type are set, then TypeError
+    with pytest.raises(TypeError, match="is not of type Real"):
+        slave.set_real([vr["B1"], vr["steady"], vr["A1"]], [0.5, 1.0, 0.25])
+    assert slave.get_real([vr["B1"], vr["A1"]]) == [0.5, 0.0]
+    slave.set_real([vr["B1"], vr["criteria.flap_limit_deg"]], [0.0, 4.0])     # a parameter: a warning
+    assert slave.get_real([vr["B1"], vr["criteria.flap_limit_deg"]]) == [0.0, 4.0]
+    assert "takes effect after a reset" in slave.log_queue[-1].msg
+    # inputs set again to the values they have pass again; a bool equal to one of them does not
+    slave.set_real([vr["V"]], [1.0])
+    assert slave.do_step(0.3, 0.01)
+    slave.set_real([vr["V"]], [1.0])
+    assert slave.do_step(0.31, 0.01)
+    slave.set_real([vr["V"]], [True])
+    assert not slave.do_step(0.32, 0.01)
+    assert "input V = True ft/s: expected a finite number" in slave.log_queue[-1].msg
 
 
 def test_stop_at_verdict_gives_the_engine_verdict(built):
