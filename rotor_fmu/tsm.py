@@ -76,10 +76,6 @@ FLAP_CHECK_CODES = {"settled": 0, "amplitude": 1, "always": 2}
 TWO_PI = 2.0 * np.pi
 PI = np.pi
 
-# Fast-math flags of the element kinematics: reassociation, FMA contraction and no signed zeros, so
-# that the loop vectorises. Not nnan/ninf: NaN must still propagate to the verdict checks.
-FAST = {"reassoc", "contract", "nsz"}
-
 # atan(z) = z P(z^2) for |z| <= tan(pi/8); P near-minimax, relative error 4e-18 (tools/fit_atan.py).
 ATAN_P = (1.0, -0.3333333333333312, 0.19999999999940893, -0.14285714279250245, 0.11111110744919658,
           -0.09090896809064027, 0.07692045330902225, -0.06662951813629191, 0.05846878297330872,
@@ -171,7 +167,7 @@ def _blade_loads_vectorised(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_
     return res[1], res[2], res[10]
 
 
-@njit(fastmath=FAST)
+@njit
 def atan2_poly(y, x):
     """atan2(y, x) without a library call, so that the element loop vectorises; within one ulp
     of math.atan2 (tests/test_section_kernel.py). The octant folds min/max(|x|, |y|) into [0, 1],
@@ -195,7 +191,7 @@ def atan2_poly(y, x):
     return math.copysign(a, y)
 
 
-@njit(fastmath=FAST)
+@njit
 def _element_kinematics(n, x, twist, lambda_free, lam_0, lam_slope, mu, cb, sb, cp, sp, bd, xi, theta,
                         u_p, u_t, u, alpha):
     """One blade's elements: u_P, u_T (eqs. 3-4), |u| and the angle of attack theta + phi (eq. 5)

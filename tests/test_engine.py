@@ -239,6 +239,26 @@ def test_snapshot_restore_reproduces_the_trajectory(linear_cfg):
     assert np.array_equal(sim.state, first[0], equal_nan=True) and np.array_equal(sim.beta, first[1])
 
 
+def test_rewind_returns_to_the_checkpoint_and_stop_times_per_case(linear_cfg):
+    """rewind puts back what marching changed since checkpoint, bit for bit (revolutions closed in
+    between: the ring and the averages written); advance takes one stop time for all cases or one
+    per case."""
+    cases = [CaseInputs(1.0, -2.0, 8.0, 250.0), CaseInputs(0.0, 0.0, 10.0, 200.0)]
+    sim = Simulation(cases, linear_cfg, continuous=True)
+    sim.advance(0.5)
+    snap = sim.snapshot()
+    for _ in range(2):                 # the second time into the buffers of the first
+        sim.checkpoint()
+        sim.advance(np.array([0.8, 1.2]))
+        assert sim.state[:, tsm.S_T] == pytest.approx([0.8, 1.2], abs=1e-9)
+        assert np.all(sim.state[:, tsm.S_RING_N] > snap["state"][:, tsm.S_RING_N])
+        sim.rewind()
+        for key in ("state", "beta", "beta_dot", "ring"):
+            assert getattr(sim, key).tobytes() == snap[key].tobytes(), key
+    sim.advance(0.8)
+    assert sim.state[:, tsm.S_T] == pytest.approx([0.8, 0.8], abs=1e-9)
+
+
 NUMPY_ONLY = """
 import json, sys
 from rotor_fmu import jit, tsm
@@ -294,3 +314,24 @@ def test_flapping_harmonics_reconstruct_blade_1(linear_cfg):
     fit = (r.a0_deg - r.a1_deg * np.cos(psi) - r.b1_deg * np.sin(psi)) * DEG
     assert np.max(np.abs(fit - np.array(beta))) < 0.1 * DEG
     assert r.a1_deg > 0          # forward flight flaps the disc back (a1 > 0)
+
+
+FRESH_OR_CACHED = """
+import hashlib
+from rotor_fmu.simulation import CaseInputs, Simulation
+sim = Simulation([CaseInputs(0.0, -6.0, 10.0, 400.0)], continuous=True)
+sim.advance(2.0)
+print(hashlib.sha256(sim.state.tobytes() + sim.beta.tobytes() + sim.beta_dot.tobytes()).hexdigest())
+"""
+
+
+@pytest.mark.skipif(not tsm.HAVE_NUMBA, reason="numba compiles nothing")
+def test_results_are_the_same_bits_compiled_afresh_and_from_the_cache(tmp_path):
+    """numba compiles the engine in the first process and loads it from its cache in later ones:
+    both must give the same bits (fast-math flags broke this once: reassociation with no signed
+    zeros compiled differently)."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba-cache"))
+    runs = [subprocess.run([sys.executable, "-c", FRESH_OR_CACHED], env=env, capture_output=True, text=True,
+                           timeout=600, check=True).stdout.strip() for _ in range(2)]
+    assert any((tmp_path / "numba-cache").rglob("*.nbi"))       # the second run had a cache to load
+    assert runs[0] == runs[1]
