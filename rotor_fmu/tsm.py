@@ -96,12 +96,12 @@ def element_velocities(lambda_s, mu, cos_beta, sin_beta, cos_psi, sin_psi, beta_
 
 
 @njit
-def element_loads(cl, cd, u_p, u_t, chord, w_lift, w_drag):
+def element_loads(cl, cd, u_p, u_t, u, chord, w_lift, w_drag):
     """Normal and in-plane (driving) section force per unit 1/2 rho (Omega R)^2 R: the integrands
     u^2 c (cl cos(phi) + cd sin(phi)) and u^2 c (cl sin(phi) - cd cos(phi)) of eqs. 1, 2 and 9,
-    with cos(phi) = u_T / u and sin(phi) = u_P / u. Lift stops at the tip-loss radius B (w_lift),
-    drag runs to the tip (w_drag)."""
-    cu = chord * np.sqrt(u_p * u_p + u_t * u_t)
+    with cos(phi) = u_T / u and sin(phi) = u_P / u, u = |(u_P, u_T)|. Lift stops at the tip-loss
+    radius B (w_lift), drag runs to the tip (w_drag)."""
+    cu = chord * u
     f_n = cu * (cl * u_t * w_lift + cd * u_p * w_drag)
     f_t = cu * (cl * u_p * w_lift - cd * u_t * w_drag)
     return f_n, f_t
@@ -145,7 +145,7 @@ def blade_state(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_drag, sect):
                                            alpha_grid, mach_grid, cl_tab, cd_tab)
     cl = cl.reshape(b, n)
     cd = cd.reshape(b, n)
-    f_n, f_t = element_loads(cl, cd, u_p, u_t, chord.reshape(1, n), w_lift.reshape(1, n),
+    f_n, f_t = element_loads(cl, cd, u_p, u_t, uu, chord.reshape(1, n), w_lift.reshape(1, n),
                              w_drag.reshape(1, n))
     return psi_b, mu, lambda_free, lam_i, alpha, mach, cl, cd, f_n, f_t, np.sum(clamped)
 
@@ -170,17 +170,25 @@ def _blade_loads_vectorised(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_
 @njit
 def atan2_poly(y, x):
     """atan2(y, x) without a library call, so that the element loop vectorises; within one ulp
-    of math.atan2 (tests/test_section_kernel.py). The octant folds min/max(|x|, |y|) into [0, 1],
+    of math.atan2 (tests/test_section_kernel.py). The octant folds t = min/max(|x|, |y|) into [0, 1],
     atan(t) = pi/4 + atan((t - 1)/(t + 1)) folds [tan(pi/8), 1] into |z| <= tan(pi/8)."""
     ax = abs(x)
     ay = abs(y)
     hi = max(ax, ay)
-    t = min(ax, ay) / hi if hi > 0.0 else 0.0
-    big = t > TAN_PI_8
-    z = (t - 1.0) / (t + 1.0) if big else t
+    lo = min(ax, ay)
+    big = lo > TAN_PI_8 * hi
+    # z = t or (t - 1)/(t + 1) with t = lo/hi, in one division
+    num = lo - hi if big else lo
+    den = lo + hi if big else hi
+    z = num / den if den > 0.0 else 0.0
     w = z * z
-    q = _P1 + w * (_P2 + w * (_P3 + w * (_P4 + w * (_P5 + w * (_P6 + w * (_P7 + w * (_P8 + w * (
-        _P9 + w * (_P10 + w * _P11)))))))))
+    # P(w) - 1 = w (P1 + P2 w + ... + P11 w^10) by Estrin's scheme: a short chain of dependent
+    # operations (Horner's is eleven long, and sets the speed of the element loop)
+    w2 = w * w
+    w4 = w2 * w2
+    w8 = w4 * w4
+    q = ((_P1 + _P2 * w) + (_P3 + _P4 * w) * w2 + ((_P5 + _P6 * w) + (_P7 + _P8 * w) * w2) * w4
+         + ((_P9 + _P10 * w) + _P11 * w2) * w8)
     a = z + z * w * q
     if big:
         a += 0.25 * PI
@@ -272,7 +280,7 @@ def _blade_loads_compiled(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_dr
                     fm = (m - mach_grid[jm]) / (mach_grid[jm + 1] - mach_grid[jm])
                 cl = _bilinear(cl_tab, nm, ia, jm, fa, fm)
                 cd = _bilinear(cd_tab, nm, ia, jm, fa, fm)
-            f_n, f_t = element_loads(cl, cd, u_p[j], u_t[j], chord[j], w_lift[j], w_drag[j])
+            f_n, f_t = element_loads(cl, cd, u_p[j], u_t[j], uu[j], chord[j], w_lift[j], w_drag[j])
             s_n += f_n
             s_t += f_t
             s_m += f_n * (x[j] - xi)
