@@ -1,14 +1,17 @@
 """Speed of the AutorotatingRotor FMU (issue 5, item 6): real-time factor and instantiation time.
 
-    .venv/bin/python benchmarks/bench_fmu.py [--seconds 20] [--rotor FILE.toml] [--linear]
+    .venv/bin/python benchmarks/bench_fmu.py [--seconds 100] [--rotor FILE.toml] [--linear]
 
 Runs the default case (theta0 = 0, B1 = 0, alpha_s = 10 deg, V = 200 ft/s) of the seed rotor
 (Table 1, the NACA 0012 table; --linear: the linear section) with the engine's dt = 1e-3 s
 and a 10 ms communication step, and reports in the same run:
 
 * the engine alone (Simulation.advance every 10 ms): its real-time factor;
-* fmpy.simulate_fmu (output every 10 ms, all outputs recorded): the real-time factor;
-* an fmpy FMU2Slave loop (doStep, then getReal of every Real output): the real-time factor;
+* an fmpy FMU2Slave loop (doStep, then getReal of every Real output; and of the design card's
+  five: Omega, thrust, lift, drag, torque): the real-time factor;
+* fmpy.simulate_fmu (output every 10 ms, every output recorded; and the five): the real-time factor;
+* the same through a pythonfmu FMU with the same variables and no physics (do_step returns at
+  once): what fmpy and pythonfmu cost by themselves, the floor under any pythonfmu FMU;
 * instantiation (fmi2Instantiate to the end of fmi2ExitInitializationMode): a second instance in
   the same process; the first instance in a fresh process (numba's cache warm); and the first
   instance in a fresh process with an empty FMU code cache (numba compiles the engine).
@@ -31,6 +34,7 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
+DESIGN_CARD = ("Omega", "thrust", "lift", "drag", "torque")     # the outputs the design card names
 
 FRESH_PROCESS = r"""
 import json, sys, time
@@ -53,6 +57,65 @@ print(json.dumps({"instantiate_s": t1 - t0, "first_step_s": t2 - t1}))
 """
 
 
+# A pythonfmu slave with the AutorotatingRotor's inputs and outputs (names, types, causality) and
+# no physics: it measures fmpy's and pythonfmu's own cost per communication step.
+NULL_SLAVE = """
+from pythonfmu import Boolean, Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Integer, Real
+
+SPEC = {spec!r}
+
+
+class NullRotor(Fmi2Slave):
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        for name, kind, causality in SPEC:
+            cls = {{"Real": Real, "Integer": Integer, "Boolean": Boolean}}[kind]
+            attr = "v_" + name.replace(".", "_")
+            setattr(self, attr, {{"Real": 0.0, "Integer": 0, "Boolean": False}}[kind])
+            if causality == "input":
+                var = cls(attr, causality=Fmi2Causality.input, variability=Fmi2Variability.continuous)
+            else:
+                variability = Fmi2Variability.continuous if kind == "Real" else Fmi2Variability.discrete
+                var = cls(attr, causality=Fmi2Causality.output, initial=Fmi2Initial.calculated,
+                          variability=variability)
+            self.register_variable(var)
+
+    def do_step(self, current_time, step_size):
+        return True
+"""
+
+
+def _null_fmu(tmp: Path) -> Path:
+    from pythonfmu import FmuBuilder
+
+    from rotor_fmu.fmu import INPUTS, OUTPUTS
+
+    spec = [(v.name, v.type, v.causality) for v in INPUTS + OUTPUTS]
+    tmp.mkdir(parents=True, exist_ok=True)
+    src = tmp / "NullRotor.py"
+    src.write_text(NULL_SLAVE.format(spec=spec))
+    return Path(FmuBuilder.build_FMU(src, dest=tmp))
+
+
+def _fmu2slave_loop(md, unzipdir, name, n, h, outs):
+    from fmpy.fmi2 import FMU2Slave
+
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
+                    instanceName=name)
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    t0, c0 = time.perf_counter(), time.process_time()
+    for k in range(n):
+        fmu.doStep(k * h, h)
+        fmu.getReal(outs)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    fmu.terminate()
+    fmu.fmi2FreeInstance(fmu.component)
+    return wall, cpu
+
+
 def _fresh(path, unzipdir, env_extra) -> dict:
     env = dict(os.environ, **env_extra)
     res = subprocess.run([sys.executable, "-c", FRESH_PROCESS, str(path), str(unzipdir)], capture_output=True,
@@ -64,7 +127,8 @@ def _fresh(path, unzipdir, env_extra) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--seconds", type=float, default=20.0, help="simulated time per run (default 20 s)")
+    ap.add_argument("--seconds", type=float, default=100.0,
+                    help="simulated time per run (default 100 s: the FMU's DefaultExperiment)")
     ap.add_argument("--rotor", help="rotor file (default: the seed's Table 1)")
     ap.add_argument("--linear", action="store_true", help="the linear section instead of the airfoil table")
     args = ap.parse_args(argv)
@@ -92,8 +156,6 @@ def main(argv=None) -> int:
 
         # the engine alone (also compiles it, or loads numba's cache, before anything is timed)
         sim = Simulation([CaseInputs(0.0, 0.0, 10.0, 200.0)], cfg, continuous=True)
-        kernel_args = sim.kernel_args()
-        sim.kernel_args = lambda: kernel_args            # as the FMU does (see rotor_fmu/fmu.py)
         sim.advance(h)
         t0, c0 = time.perf_counter(), time.process_time()
         for k in range(2, n + 2):
@@ -115,23 +177,28 @@ def main(argv=None) -> int:
 
         first, t_first = instance("first")
         second, t_second = instance("second")
-        outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
-        t0, c0 = time.perf_counter(), time.process_time()
-        for k in range(n):
-            second.doStep(k * h, h)
-            second.getReal(outs)
-        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-        rows.append((f"fmpy FMU2Slave loop (doStep + getReal of {len(outs)} outputs)", wall, cpu))
-        print(f"FMU2Slave loop: RTF {T / wall:.1f}", file=sys.stderr)
         for fmu in (first, second):
             fmu.terminate()
             fmu.fmi2FreeInstance(fmu.component)
 
-        t0, c0 = time.perf_counter(), time.process_time()
-        fmpy.simulate_fmu(unzipdir, stop_time=T, output_interval=h)
-        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-        rows.append(("fmpy.simulate_fmu (every output recorded every 10 ms)", wall, cpu))
-        print(f"simulate_fmu: RTF {T / wall:.1f}", file=sys.stderr)
+        null_path = _null_fmu(Path(tmp) / "null")
+        null_md = read_model_description(str(null_path))
+        null_unzipdir = fmpy.extract(str(null_path), unzipdir=str(Path(tmp) / "null-unzipped"))
+        for label, m, unz in (("", md, unzipdir), ("no-physics pythonfmu FMU, ", null_md, null_unzipdir)):
+            reals = [v for v in m.modelVariables if v.causality == "output" and v.type == "Real"]
+            five = [v.name for v in reals if v.name.removeprefix("v_") in DESIGN_CARD]
+            for outs in ([v.valueReference for v in reals],
+                         [v.valueReference for v in reals if v.name in five]):
+                wall, cpu = _fmu2slave_loop(m, unz, "loop", n, h, outs)
+                what = f"{label}fmpy FMU2Slave loop (doStep + getReal of {len(outs)} outputs)"
+                rows.append((what, wall, cpu))
+                print(f"{rows[-1][0]}: RTF {T / wall:.1f}", file=sys.stderr)
+            for output, what in ((None, "every output"), (five, "the five")):
+                t0, c0 = time.perf_counter(), time.process_time()
+                fmpy.simulate_fmu(unz, stop_time=T, output_interval=h, output=output)
+                wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+                rows.append((f"{label}fmpy.simulate_fmu ({what} recorded every 10 ms)", wall, cpu))
+                print(f"{rows[-1][0]}: RTF {T / wall:.1f}", file=sys.stderr)
 
         print("instantiation in fresh processes ...", file=sys.stderr)
         warm = _fresh(path, unzipdir, {"ROTOR_FMU_CACHE_DIR": str(Path(tmp) / "cache")})    # fills the cache

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -205,10 +205,25 @@ def _full_circle(alpha_deg, values, odd: bool):
 
 
 def load_table(path: str | Path) -> Section:
-    """Read a C81 file into a Section, the CL, CD and CM blocks put on one common grid."""
+    """Read a C81 file into a Section, the CL, CD and CM blocks put on one common grid. A file read
+    before in this process, unchanged since (same size and modification time), is not parsed again:
+    every FMU instance and Simulation built from it shares one Section (nothing writes into one)."""
+    path = Path(path)
+    st = path.stat() if path.is_file() else None
+    key = (str(path.resolve()), st.st_size, st.st_mtime_ns) if st else None
+    return _load_table(path, key) if key else _read_table(path)
+
+
+@lru_cache(maxsize=16)
+def _load_table(path: Path, key) -> Section:
+    section = _read_table(path)
+    section.kernel_args()       # the resampled tables, once
+    return section
+
+
+def _read_table(path: Path) -> Section:
     from .c81 import read_c81
 
-    path = Path(path)
     af = read_c81(path)
     blocks = {}
     for name, odd in (("cl", True), ("cd", False), ("cm", True)):

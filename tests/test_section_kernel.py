@@ -3,6 +3,7 @@ reversed flow, and the compiled per-element lookup against the vectorised one an
 independent bilinear interpolation of the C81 blocks."""
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -126,3 +127,26 @@ def test_engine_on_the_resampled_table_equals_the_hunted_original(table):
         loads[name] = (out, n_clamped)
     assert loads["uniform"][1] == loads["hunted"][1] > 0
     np.testing.assert_allclose(loads["uniform"][0], loads["hunted"][0], rtol=1e-10, atol=1e-9)
+
+
+def test_a_table_is_read_once_and_again_when_its_file_changes(tmp_path):
+    """load_table keeps what it read (every FMU instance would parse the file again) but reads a
+    file again when it has changed on disk."""
+    from rotor_fmu.c81 import C81Airfoil, C81Block, write_c81
+
+    alpha = np.arange(-180.0, 181.0, 30.0)
+    mach = np.array([0.0, 1.0])
+    path = tmp_path / "t.c81"
+
+    def write(cd0):
+        zeros = np.zeros((alpha.size, 2))
+        write_c81(path, C81Airfoil("T", C81Block(alpha, mach, zeros), C81Block(alpha, mach, zeros + cd0),
+                                   C81Block(alpha, mach, zeros)))
+
+    write(0.01)
+    first = load_table(path)
+    assert load_table(path) is first
+    write(0.02)
+    os.utime(path, ns=(path.stat().st_atime_ns, path.stat().st_mtime_ns + 1_000_000))
+    second = load_table(path)
+    assert second is not first and second.coefficients([3.0], 0.5)[1][0] == pytest.approx(0.02)
