@@ -41,7 +41,7 @@ from pathlib import Path
 import numpy as np
 
 from rotor_fmu.errors import RotorFmuError
-from rotor_fmu.units import DEG, RPM
+from rotor_fmu.units import DEG
 
 AIRCRAFT_ROOT = Path(__file__).resolve().parent  # holds aircraft/compound_gyroplane
 AIRCRAFT_NAME = "compound_gyroplane"
@@ -104,10 +104,9 @@ class RotorOutputs:
 class NativeRotor:
     """The TSM engine itself (continuous mode): same inputs and outputs as the FMU.
 
-    ``step`` is :meth:`Simulation.set_case` + :meth:`Simulation.advance`, and the outputs read
-    from the engine's state row as :meth:`Simulation.instantaneous` does (without building a
-    whole CaseResult every step; the tests check the FMU, which uses ``instantaneous``, gives
-    the same)."""
+    ``step`` is :meth:`Simulation.set_case` + :meth:`Simulation.advance`, and the outputs are
+    :meth:`Simulation.step_values` and :meth:`Simulation.revolution_values`, as the FMU's (the
+    tests check the two backends give the same)."""
 
     name = "native"
 
@@ -139,6 +138,7 @@ class NativeRotor:
 
     def step(self, inputs: RotorInputs, dt_s: float) -> RotorOutputs:
         from rotor_fmu import tsm
+        from rotor_fmu.simulation import REVOLUTION_KEYS, STEP_KEYS
 
         sim = self.sim
         try:
@@ -147,27 +147,27 @@ class NativeRotor:
             raise FlightError(f"rotor inputs at t = {self.t_s:.3f} s: {exc}") from exc
         self.t_s += dt_s
         sim.advance(self.t_s)
-        s = sim.state[0]
-        status = tsm.STATUS_NAMES[int(s[tsm.S_STATUS])]
-        b_max, b_min, t_ave = s[tsm.L_BMAX], s[tsm.L_BMIN], s[tsm.L_THRUST]
-        alpha_t = inputs.alpha_s_deg * DEG + 0.5 * (b_max - b_min)  # seed sec. 2.2.2
+        row = sim.state[0].tolist()
+        out = dict(zip(STEP_KEYS, sim.step_values(0, row)))
+        out.update(zip(REVOLUTION_KEYS, sim.revolution_values(0, row)))    # lift, drag: seed sec. 2.2.2
+        status = tsm.STATUS_NAMES[int(row[tsm.S_STATUS])]
         return RotorOutputs(
-            rpm=float(s[tsm.S_OMEGA] / RPM),
-            thrust_lbf=float(s[tsm.S_THRUST]),
-            thrust_avg_lbf=float(t_ave),
-            lift_lbf=float(t_ave * math.cos(alpha_t)),
-            drag_lbf=float(t_ave * math.sin(alpha_t)),
-            torque_lbft=float(s[tsm.S_TORQUE]),
-            mu=float(s[tsm.S_MU]),
-            beta_1_deg=float(sim.beta[0, 0] / DEG),
-            beta_max_deg=float(b_max / DEG),
-            beta_min_deg=float(b_min / DEG),
-            hub_fx_lbf=float(s[tsm.S_FX]),
-            hub_fy_lbf=float(s[tsm.S_FY]),
-            hub_fz_lbf=float(s[tsm.S_FZ]),
-            hub_mx_lbft=float(s[tsm.S_MX]),
-            hub_my_lbft=float(s[tsm.S_MY]),
-            hub_mz_lbft=0.0,
+            rpm=out["rpm"],
+            thrust_lbf=out["thrust_lbf"],
+            thrust_avg_lbf=out["thrust_avg_lbf"],
+            lift_lbf=out["lift_lbf"],
+            drag_lbf=out["drag_lbf"],
+            torque_lbft=out["torque_lbft"],
+            mu=out["mu"],
+            beta_1_deg=out["beta_1_deg"],
+            beta_max_deg=out["beta_max_deg"],
+            beta_min_deg=out["beta_min_deg"],
+            hub_fx_lbf=out["hub_fx_lbf"],
+            hub_fy_lbf=out["hub_fy_lbf"],
+            hub_fz_lbf=out["hub_fz_lbf"],
+            hub_mx_lbft=out["hub_mx_lbft"],
+            hub_my_lbft=out["hub_my_lbft"],
+            hub_mz_lbft=out["hub_mz_lbft"],
             steady=status == "steady",
             diverged=status in ("flap_divergence", "rotor_stall", "overspeed"),
         )
