@@ -2,8 +2,8 @@
 
 Flies the adverse schedule (200 -> 700 ft/s, the default 90.5 s) with each rotor backend and
 reports the wall time of the whole run (FMU build, JSBSim load, the rotor's 40 s pre-roll, the
-engines' settling) and of the closed loop alone (JSBSim + rotor + controllers + CSV, 0.01 s
-communication step: 10 rotor steps and 2 JSBSim steps per step). The acceptance asks for the
+engines' settling) and of the closed loop alone (JSBSim + rotor + controllers + CSV; default
+communication step 0.02 s: 20 rotor steps and 4 JSBSim steps per step). The acceptance asks for the
 closed loop to run at least 20x faster than real time.
 
     .venv/bin/python benchmarks/bench_flight.py [--backend fmu native] [--duration S] [--out DIR]
