@@ -156,42 +156,43 @@ def _float(x):
 
 
 def read_sweep(path) -> list[dict]:
-    """Rows of a sweep results CSV: ``rotor-fmu case --json`` keys as columns (inputs either as
-    ``input_theta0_deg`` or ``theta0_deg``). Returns dicts with floats and the status string."""
+    """Rows of a sweep results CSV (read by rotor_fmu.sweep.read_rows): ``rotor-fmu case --json``
+    keys as columns (inputs either as ``input_theta0_deg`` or ``theta0_deg``). Returns dicts with
+    the keys the schedule needs, floats (NaN where empty) and the status string."""
+    from rotor_fmu.sweep import read_rows
+
     path = Path(path)
     if not path.is_file():
         raise InputError(f"sweep results {path}: no such file")
     rows = []
-    with path.open(newline="") as fh:
-        reader = csv.DictReader(fh)
-        for k, raw in enumerate(reader, start=2):
-            status = _column(raw, "status")
-            vals = {
-                name: _float(_column(raw, f"input_{name}", name))
-                for name in ("theta0_deg", "b1_deg", "alpha_s_deg", "v_fts")
-            }
-            if status is None or any(math.isnan(v) for v in vals.values()):
-                raise InputError(
-                    f"{path}, line {k}: needs the columns status, theta0_deg, b1_deg, alpha_s_deg, "
-                    "v_fts (or input_*)"
-                )
-            for name in (
-                "lift_lbf",
-                "drag_lbf",
-                "lift_to_drag",
-                "omega_rpm",
-                "beta_max_deg",
-                "beta_min_deg",
-                "window_beta_max_deg",
-                "window_beta_min_deg",
-                "window_rpm_spread",
-                "a1_deg",
-            ):
-                vals[name] = _float(_column(raw, name))
-            a1 = _float(_column(raw, "input_a1_deg"))
-            vals["input_a1_deg"] = 0.0 if math.isnan(a1) else a1
-            vals["status"] = status
-            rows.append(vals)
+    for k, raw in enumerate(read_rows(path), start=2):
+        status = _column(raw, "status")
+        vals = {
+            name: _float(_column(raw, f"input_{name}", name))
+            for name in ("theta0_deg", "b1_deg", "alpha_s_deg", "v_fts")
+        }
+        if status is None or any(math.isnan(v) for v in vals.values()):
+            raise InputError(
+                f"{path}, line {k}: needs the columns status, theta0_deg, b1_deg, alpha_s_deg, "
+                "v_fts (or input_*)"
+            )
+        for name in (
+            "lift_lbf",
+            "drag_lbf",
+            "lift_to_drag",
+            "omega_rpm",
+            "beta_max_deg",
+            "beta_min_deg",
+            "window_beta_max_deg",
+            "window_beta_min_deg",
+            "window_rpm_spread",
+            "a1_deg",
+        ):
+            vals[name] = _float(_column(raw, name))
+        a1 = _float(_column(raw, "input_a1_deg"))
+        vals["input_a1_deg"] = 0.0 if math.isnan(a1) else a1
+        vals["status"] = status
+        rows.append(vals)
     if not rows:
         raise InputError(f"sweep results {path}: no rows")
     return rows
