@@ -375,7 +375,7 @@ class AutorotatingRotor(Fmi2Slave):
         self._accepted: tuple | None = None     # the input values _applied was checked from
         self._revolution_key = None        # (revolutions, status) of the last revolution values
         self._revolution: list | None = None       # Simulation.revolution_values then
-        self._mach_limited = False         # the section has a last Mach (a table)
+        self._check_mach = False           # a table's last Mach discards a step (clamp_mach false)
         self._half_dt = 0.0                # how far the engine clock may be from the host's
         self._t0 = 0.0
         self._started = False          # the engine clock's origin is fixed by the first step
@@ -522,7 +522,8 @@ class AutorotatingRotor(Fmi2Slave):
             return
         self._sim, self._sim_params, self._applied, self._accepted = sim, params, default, None
         self._inputs_dirty, self._revolution_key = True, None
-        self._mach_limited = math.isfinite(sim.section.mach_max)
+        # fixed with the other parameters at initialization
+        self._check_mach = math.isfinite(sim.section.mach_max) and not bool(params["clamp_mach"])
         self._half_dt = 0.5 * cfg.criteria.dt_s
         _warm_up(sim)
         self._update_outputs()
@@ -581,7 +582,7 @@ class AutorotatingRotor(Fmi2Slave):
         if abs(t - self._t0 - t_engine) > self._half_dt and not self._frozen():
             self.log(f"do_step at t = {t:g} s but the engine is at t = {self._t0 + t_engine:g} s: it marches "
                      f"on to t + h = {t + h:g} s", Fmi2Status.warning)
-        check_mach = self._mach_limited and not self._values["clamp_mach"]
+        check_mach = self._check_mach
         if check_mach:
             sim.checkpoint()
             clamped_before = row[tsm.S_N_CLAMPED]

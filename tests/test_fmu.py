@@ -483,6 +483,11 @@ def test_mach_beyond_the_table_discards_unless_clamped(built, tmp_path):
     msg = next(m for s, _, m in inst.messages if s == fmi2Discard)
     assert "Mach number beyond the airfoil table (its last Mach is 0.3" in msg and "clamp_mach" in msg
     assert inst.outputs()["rpm"] == pytest.approx(470.0, rel=1e-15) and inst.outputs()["mach_clamped"] == 0
+    # set after initialization, clamp_mach acts only after a reset, as every parameter
+    inst.set(clamp_mach=True)
+    assert any("clamp_mach = True set after initialization" in m for _, _, m in inst.messages)
+    with pytest.raises(FMICallException):
+        inst.step(0.0, 0.01)
     clamped = Instance(built, name="clamped", params={"airfoil.table": str(table), "clamp_mach": True})
     clamped.step(0.0, 0.01)
     out = clamped.outputs()
