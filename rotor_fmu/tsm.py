@@ -76,6 +76,11 @@ FLAP_CHECK_CODES = {"settled": 0, "amplitude": 1, "always": 2}
 TWO_PI = 2.0 * np.pi
 PI = np.pi
 
+# The element kernels let LLVM fuse multiply-adds (fast-math flag "contract" only, ~9 % faster).
+# No other fast-math flag: NaN must reach the verdict checks, and reassociation with no signed
+# zeros made code compiled afresh and code loaded from numba's cache differ (a test checks both).
+FMA = {"contract"}
+
 # atan(z) = z P(z^2) for |z| <= tan(pi/8); P near-minimax, relative error 4e-18 (tools/fit_atan.py).
 ATAN_P = (1.0, -0.3333333333333312, 0.19999999999940893, -0.14285714279250245, 0.11111110744919658,
           -0.09090896809064027, 0.07692045330902225, -0.06662951813629191, 0.05846878297330872,
@@ -87,7 +92,7 @@ TAN_PI_8 = 0.41421356237309503
 # ---------------------------------------------------------------- kernels
 
 
-@njit
+@njit(fastmath=FMA)
 def element_velocities(lambda_s, mu, cos_beta, sin_beta, cos_psi, sin_psi, beta_dot_nd, x, xi):
     """u_P (eq. 3) and u_T (eq. 4), non-dimensional by Omega R; beta_dot_nd = beta_dot / Omega."""
     u_p = lambda_s * cos_beta - mu * cos_psi * sin_beta - (x - xi) * beta_dot_nd
@@ -95,7 +100,7 @@ def element_velocities(lambda_s, mu, cos_beta, sin_beta, cos_psi, sin_psi, beta_
     return u_p, u_t
 
 
-@njit
+@njit(fastmath=FMA)
 def element_loads(cl, cd, u_p, u_t, u, chord, w_lift, w_drag):
     """Normal and in-plane (driving) section force per unit 1/2 rho (Omega R)^2 R: the integrands
     u^2 c (cl cos(phi) + cd sin(phi)) and u^2 c (cl sin(phi) - cd cos(phi)) of eqs. 1, 2 and 9,
@@ -167,7 +172,7 @@ def _blade_loads_vectorised(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_
     return res[1], res[2], res[10]
 
 
-@njit
+@njit(fastmath=FMA)
 def atan2_poly(y, x):
     """atan2(y, x) without a library call, so that the element loop vectorises; within one ulp
     of math.atan2 (tests/test_section_kernel.py). The octant folds t = min/max(|x|, |y|) into [0, 1],
@@ -199,7 +204,7 @@ def atan2_poly(y, x):
     return math.copysign(a, y)
 
 
-@njit
+@njit(fastmath=FMA)
 def _element_kinematics(n, x, twist, lambda_free, lam_0, lam_slope, mu, cb, sb, cp, sp, bd, xi, theta,
                         u_p, u_t, u, alpha):
     """One blade's elements: u_P, u_T (eqs. 3-4), |u| and the angle of attack theta + phi (eq. 5)
@@ -214,7 +219,7 @@ def _element_kinematics(n, x, twist, lambda_free, lam_0, lam_slope, mu, cb, sb, 
         alpha[j] = a - TWO_PI * np.floor((a + PI) * (1.0 / TWO_PI))
 
 
-@njit
+@njit(fastmath=FMA)
 def _blade_loads_compiled(p, u, s, beta, beta_dot, x, chord, twist, w_lift, w_drag, sect, out, work):
     """The same integrals as :func:`_blade_loads_vectorised`, blade by blade: the element kinematics
     in one vectorised pass (scratch ``work``: 4 x elements), then the section coefficients and loads.
