@@ -97,15 +97,22 @@ def _null_fmu(tmp: Path) -> Path:
     return Path(FmuBuilder.build_FMU(src, dest=tmp))
 
 
-def _fmu2slave_loop(md, unzipdir, name, n, h, outs):
+def _instance(md, unzipdir, name):
+    """An FMU2Slave instantiated and initialised, and the time that took."""
     from fmpy.fmi2 import FMU2Slave
 
+    t0 = time.perf_counter()
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
                     instanceName=name)
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
+    return fmu, time.perf_counter() - t0
+
+
+def _fmu2slave_loop(md, unzipdir, name, n, h, outs):
+    fmu, _ = _instance(md, unzipdir, name)
     t0, c0 = time.perf_counter(), time.process_time()
     for k in range(n):
         fmu.doStep(k * h, h)
@@ -135,7 +142,6 @@ def main(argv=None) -> int:
 
     import fmpy
     from fmpy import read_model_description
-    from fmpy.fmi2 import FMU2Slave
 
     from rotor_fmu.fmu_build import build_fmu
     from rotor_fmu.rotor import load_config
@@ -164,19 +170,9 @@ def main(argv=None) -> int:
         rows.append(("engine alone (Simulation.advance every 10 ms)", wall, cpu))
         print(f"engine: RTF {T / wall:.1f}", file=sys.stderr)
 
-        # instantiation in this process, then the FMU2Slave loop
-        def instance(name):
-            t0 = time.perf_counter()
-            fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
-                            modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-            fmu.instantiate()
-            fmu.setupExperiment(startTime=0.0)
-            fmu.enterInitializationMode()
-            fmu.exitInitializationMode()
-            return fmu, time.perf_counter() - t0
-
-        first, t_first = instance("first")
-        second, t_second = instance("second")
+        # instantiation in this process
+        first, t_first = _instance(md, unzipdir, "first")
+        second, t_second = _instance(md, unzipdir, "second")
         for fmu in (first, second):
             fmu.terminate()
             fmu.fmi2FreeInstance(fmu.component)

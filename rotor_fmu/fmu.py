@@ -413,26 +413,21 @@ class AutorotatingRotor(Fmi2Slave):
     # pythonfmu's get_* and set_* call one getter or setter per variable; these read the outputs
     # straight from their lists and set the inputs straight into their dict. Anything else
     # (parameters, a value reference of another type: TypeError) goes to pythonfmu's own.
-    def get_real(self, vrs):
-        values, positions = self._real_out, self._out_pos["Real"]
+    def _get_outputs(self, values, kind, vrs, base):
+        positions = self._out_pos[kind]
         try:
             return [values[positions[vr]] for vr in vrs]
         except KeyError:
-            return super().get_real(vrs)
+            return base(self, vrs)
+
+    def get_real(self, vrs):
+        return self._get_outputs(self._real_out, "Real", vrs, Fmi2Slave.get_real)
 
     def get_boolean(self, vrs):
-        values, positions = self._discrete_out, self._out_pos["Boolean"]
-        try:
-            return [values[positions[vr]] for vr in vrs]
-        except KeyError:
-            return super().get_boolean(vrs)
+        return self._get_outputs(self._discrete_out, "Boolean", vrs, Fmi2Slave.get_boolean)
 
     def get_integer(self, vrs):
-        values, positions = self._discrete_out, self._out_pos["Integer"]
-        try:
-            return [values[positions[vr]] for vr in vrs]
-        except KeyError:
-            return super().get_integer(vrs)
+        return self._get_outputs(self._discrete_out, "Integer", vrs, Fmi2Slave.get_integer)
 
     def set_real(self, vrs, values):
         """What _set_input does for each input; anything else as pythonfmu's (which sets the values
