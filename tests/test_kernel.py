@@ -418,6 +418,24 @@ def test_arrays_of_the_wrong_shape_are_refused_before_the_kernel_sees_them():
     assert sim.state[0, tsm.S_T] == pytest.approx(0.02)
 
 
+def test_marching_other_arrays_after_kept_ones_checks_them_afresh():
+    """march keeps the checked pointers of the arrays it was last given (Bound.checked): a call
+    with any other array must be checked again, and refused if wrong, after a kept call."""
+    sim = Simulation([CaseInputs(2.0, 0.0, 10.0, 200.0)], load_config())
+    bound = tsm.bound(sim.blades, *sim.kernel_args())
+    t_stop = np.full(1, 0.01)
+    arrays = [sim.params, sim.inputs, sim.state, sim.beta, sim.beta_dot, sim.ring, t_stop]
+    kernel.march(*arrays, bound)
+    kernel.march(*arrays, bound)  # the kept pointers: t_stop reached, nothing more marched
+    assert sim.state[0, tsm.S_STEPS] == 10
+    with pytest.raises(ValueError, match="beta_dot"):
+        kernel.march(*arrays[:4], sim.beta_dot[:, ::2], *arrays[5:], bound)
+    other = sim.state.copy()  # a new state array is marched, not the kept one
+    t_stop[0] = 0.02
+    kernel.march(*arrays[:2], other, *arrays[3:], bound)
+    assert other[0, tsm.S_STEPS] == 20 and sim.state[0, tsm.S_STEPS] == 10
+
+
 def test_c_equals_numpy_with_more_elements_than_one_lookup_pass():
     """The uniform-grid lookup reads elements in passes of 128: 300 elements take three."""
     cfg = load_config().replace(numerics={"elements": 300}, criteria=LOOSE)

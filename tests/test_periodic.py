@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from rotor_fmu.periodic import section
 from rotor_fmu.periodic.continuation import trace_branch
 from rotor_fmu.periodic.section import state_on_section, unpack
 from rotor_fmu.periodic.shooting import Shooter, ShootingError, find_periodic, tsm_warm_start
@@ -68,6 +69,19 @@ def test_shooting_equals_the_tsm_settled_state(case):
     x1, period, _ = Shooter(case, V1).value(sol.x, case)
     assert np.max(np.abs(x1 - sol.x) / np.abs(sol.x).clip(1e-3)) < 1e-6
     assert period == pytest.approx(2 * math.pi / sol.x[0], rel=0.01)
+
+
+def test_period_means_from_the_kernel_sums_equal_the_step_by_step_sums():
+    """period_means takes the whole steps of the period from the kernel's revolution sums (A_*)
+    in one march: the same loads as summing each step's instantaneous values, to roundoff."""
+    case = CaseInputs(theta0_deg=-12.9, **HEADLINE)
+    sol = find_periodic(case, V1)
+    one = Simulation([case], V1)
+    for x, period in ((sol.x, sol.period_s), (sol.x * 1.001, sol.period_s * 0.999)):
+        fast = section.period_means(one, x, period)
+        slow = section._period_means_by_steps(one, x, period)
+        for k in section.MEAN_KEYS:
+            assert fast[k] == pytest.approx(slow[k], rel=1e-12, abs=1e-9), k
 
 
 def test_warm_start_from_the_seed_start_converges_to_the_same_solution():

@@ -151,6 +151,7 @@ class Bound:
             int(kind), float(a_lin), float(d_lin), na, nm, *(g.ctypes.data for g in grids)
         )
         self.work = np.empty(lib().tsm_work_size(ctypes.byref(self.rotor)))
+        self.checked = None  # march's last arrays and their checked pointers
 
 
 def _check(a: np.ndarray, shape: tuple, name: str) -> int:
@@ -162,22 +163,31 @@ def _check(a: np.ndarray, shape: tuple, name: str) -> int:
 
 
 def march(p, inputs, state, beta, beta_dot, ring, t_stop, bound: Bound, parallel: bool = False) -> None:
-    """Advance every running case until its verdict or t_stop (arrays over cases, in place)."""
-    nc = inputs.shape[0]
-    b = bound.blades
-    rc = lib().tsm_march(
-        _check(p, (layout.N_PARAMS,), "params"),
-        nc,
-        _check(inputs, (nc, layout.N_INPUTS), "inputs"),
-        _check(state, (nc, layout.N_STATE), "state"),
-        _check(beta, (nc, b), "beta"),
-        _check(beta_dot, (nc, b), "beta_dot"),
-        _check(ring, (nc, layout.N_RING, layout.N_RING_FIELDS), "ring"),
-        _check(t_stop, (nc,), "t_stop"),
-        ctypes.byref(bound.rotor),
-        ctypes.byref(bound.section),
-        1 if parallel else 0,
-    )
+    """Advance every running case until its verdict or t_stop (arrays over cases, in place).
+
+    The arrays' checks (dtype, layout, shape) and pointers are kept on ``bound`` for the arrays
+    last passed: a Simulation passes the same arrays at every call (hundreds of thousands of calls
+    in an envelope, where the checks cost a fifth of the kernel's time). They are held, so their
+    memory cannot move or be reused while kept; other arrays are checked afresh."""
+    arrays = (p, inputs, state, beta, beta_dot, ring, t_stop)
+    kept = bound.checked
+    if kept is None or any(a is not k for a, k in zip(arrays, kept[0])):
+        nc = inputs.shape[0]
+        b = bound.blades
+        ptrs = (
+            _check(p, (layout.N_PARAMS,), "params"),
+            nc,
+            _check(inputs, (nc, layout.N_INPUTS), "inputs"),
+            _check(state, (nc, layout.N_STATE), "state"),
+            _check(beta, (nc, b), "beta"),
+            _check(beta_dot, (nc, b), "beta_dot"),
+            _check(ring, (nc, layout.N_RING, layout.N_RING_FIELDS), "ring"),
+            _check(t_stop, (nc,), "t_stop"),
+            ctypes.byref(bound.rotor),
+            ctypes.byref(bound.section),
+        )
+        kept = bound.checked = (arrays, ptrs)
+    rc = lib().tsm_march(*kept[1], 1 if parallel else 0)
     if rc != 0:
         raise MemoryError("the C kernel could not allocate its scratch arrays")
 

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import tsm
 from ..errors import InputError
 from ..simulation import CaseInputs, CaseResult, Simulation
 
@@ -71,7 +72,7 @@ class MapResult:
 
     x_next: np.ndarray  # (cases, n)
     period_s: np.ndarray  # (cases,)
-    results: list[CaseResult]
+    results: list[CaseResult | None]  # None for the points not kept
     ok: np.ndarray  # (cases,) bool: crossed with the status still running
 
 
@@ -87,8 +88,9 @@ class SectionMap:
         self.dt = float(self.sim.cfg.criteria.dt_s)
         self._cases = list(cases)
 
-    def evaluate(self, x: np.ndarray, cases: list[CaseInputs] | None = None) -> MapResult:
-        """March points x (cases x n, on the section) over one revolution."""
+    def evaluate(self, x: np.ndarray, cases: list[CaseInputs] | None = None, keep=None) -> MapResult:
+        """March points x (cases x n, on the section) over one revolution. keep: the points whose
+        CaseResult is wanted (default all; the others' are None)."""
         sim = self.sim
         x = np.atleast_2d(np.asarray(x, dtype=float))
         nc = x.shape[0]
@@ -103,12 +105,12 @@ class SectionMap:
         if not np.all(np.isfinite(x)) or np.any(v["omega_rad_s"] <= 0):
             raise InputError("section state: Omega must be > 0 and every value finite")
         for margin in (0.03, 0.3):
-            out = self._march(x, rows, v, margin)
+            out = self._march(x, rows, v, margin, keep)
             if not out[-1]:  # no case crossed before the step-by-step part began
                 return out[0]
         return out[0]
 
-    def _march(self, x, rows, v, margin):
+    def _march(self, x, rows, v, margin, keep):
         sim = self.sim
         nc = x.shape[0]
         sim.set_rotor_state(rows, v["omega_rad_s"], 0.0, v["beta_rad"], v["beta_dot_rad_s"], v["lam"])
@@ -118,6 +120,13 @@ class SectionMap:
         n_est = TWO_PI / (v["omega_rad_s"] * dt)
         n0 = np.maximum(np.floor((1.0 - margin) * n_est) - 2, 0)
         t_stop = n0 * dt
+        sim.advance(t_stop)
+        # then on to three steps before the crossing predicted from where each point is now (its
+        # azimuth still to go at its present Omega: over the few steps left, Omega changes by far
+        # less than a step's worth); the marching is the same, in fewer calls
+        st = sim.state
+        ahead = np.floor((TWO_PI - st[:, tsm.S_PSI]) / (np.maximum(st[:, tsm.S_OMEGA], 1e-9) * dt)) - 3
+        t_stop = t_stop + np.clip(ahead, 0, None) * dt
         sim.advance(t_stop)
         hist = [_row_state(sim, rows)]  # the last three section states and psi
         sim.advance(t_stop + dt)
@@ -146,10 +155,9 @@ class SectionMap:
                 period[i] = _quadratic(p0[i], p1[i], p2[i], t0[i], t1[i], t2[i], TWO_PI)
             if done.all():
                 break
-        res = sim.results()
-        ok = np.isfinite(period) & np.array([r.status == "running" for r in res])
-        for i in range(nc):
-            results[i] = res[i]
+        ok = np.isfinite(period) & sim.running
+        for i in range(nc) if keep is None else keep:
+            results[i] = sim._result(i)
         return MapResult(x_next, period, results, ok), early
 
 
@@ -200,7 +208,38 @@ def period_means(sim: Simulation, x: np.ndarray, period_s: float) -> dict:
     from section state x. The seed's T_ave (sec. 2.2.1) averages the N steps of a revolution, and N
     changes by one from revolution to revolution (a revolution is not a whole number of steps), so
     at large flapping it jitters by up to ~1 % about these means; here the steps are weighted by dt
-    and the last by the fraction of a step that completes the period."""
+    and the last by the fraction of a step that completes the period.
+
+    Two marches: the n_full whole steps of the period in one (the kernel's sums of the revolution
+    in progress, A_*, hold their loads: the march starts at psi = 0 with those sums zeroed and
+    ends before the revolution closes), then the step that completes it (its loads, at the start
+    of the step, are the instantaneous values S_* after it)."""
+    sums_at = [getattr(tsm, "A_" + k) for k in _MEAN_SLOTS]
+    last_at = [getattr(tsm, "S_" + k) for k in _MEAN_SLOTS]
+    v = unpack(x, sim.blades)
+    sim.set_rotor_state(0, v["omega_rad_s"], 0.0, v["beta_rad"], v["beta_dot_rad_s"], v["lam"])
+    dt = float(sim.cfg.criteria.dt_s)
+    n_full = int(math.floor(period_s / dt))
+    sim.advance(n_full * dt)
+    s = sim.state[0]
+    if not sim.running[0]:
+        raise InputError(f"the revolution stopped: {sim.status[0]}")
+    if s[tsm.S_REV] != 0.0 or s[tsm.A_N] != n_full:  # the revolution closed early: step by step
+        return _period_means_by_steps(sim, x, period_s)
+    sums = s[sums_at] * dt
+    sim.advance((n_full + 1) * dt)
+    if not sim.running[0]:
+        raise InputError(f"the revolution stopped: {sim.status[0]}")
+    sums += (period_s - n_full * dt) * sim.state[0, last_at]
+    return dict(zip(MEAN_KEYS, (sums / period_s).tolist()))
+
+
+#: the kernel's slot names (A_ sums, S_ instantaneous) of MEAN_KEYS, in its order
+_MEAN_SLOTS = ("THRUST", "TORQUE", "FX", "FY", "FZ", "CT")
+
+
+def _period_means_by_steps(sim: Simulation, x: np.ndarray, period_s: float) -> dict:
+    """:func:`period_means` one step at a time, for a period that does not fit the two marches."""
     from ..simulation import STEP_KEYS
 
     idx = [STEP_KEYS.index(k) for k in MEAN_KEYS]

@@ -221,7 +221,7 @@ class Shooter:
             p0 = parameter_value(case, self.parameter, self.cfg)
             hp = FD_STEP * PARAMETERS[self.parameter]
             cases[n + 1] = with_parameter(case, self.parameter, p0 + hp, self.cfg)
-        m = self._map(True).evaluate(pts, cases)
+        m = self._map(True).evaluate(pts, cases, keep=[0])
         self.evaluations += n + 2
         if not m.ok[0]:
             raise ShootingError(f"the revolution stopped: {m.results[0].status}")
