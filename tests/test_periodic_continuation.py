@@ -147,3 +147,25 @@ def test_envelope_agrees_with_a_dense_tsm_grid():
         )
         if not near_edge:
             assert (t in steady) == inside, t
+
+
+def test_reduced_inertia_seeds_find_a_window_the_seeds_120_s_do_not_reach():
+    """alpha_s 2, B1 -3, V 100 ft/s (table v2): every plain TSM seed times out at the seed's 120 s
+    (the rotor is still slowing down), so no branch is traced. The reduced-inertia transient
+    (rotor_fmu.study.Method(0.1), every steady verdict confirmed with the true I_P and the seed's
+    criteria) settles them, and the envelope finds the window. Independent check: the seed's own
+    TSM, given 600 s instead of 120 s, settles steady inside it, at a rotor speed of the window."""
+    from rotor_fmu.rotor import load_config
+    from rotor_fmu.study.method import Method
+
+    plain = line_envelope(2.0, -3.0, 100.0, 1.0, -3.0)
+    assert {s for _, s in plain.seeds} == {"timeout"} and not plain.windows
+    env = line_envelope(2.0, -3.0, 100.0, 1.0, -3.0, seed_method=Method(0.1))
+    assert len(env.windows) == 1
+    w = env.windows[0]
+    assert (w.lo_reason, w.hi_reason) == ("flap_limit", "flap_limit")
+    assert -1.4 < w.theta0_lo_deg < -1.1 and 0.7 < w.theta0_hi_deg < 0.9
+    longer = load_config().replace(criteria={"t_max_s": 600.0})
+    r = run_batch([CaseInputs(theta0_deg=-0.25, b1_deg=-3.0, alpha_s_deg=2.0, v_fts=100.0)], longer)[0]
+    assert r.status == "steady" and r.t_verdict_s > 120.0
+    assert w.omega_rpm_range[0] < r.omega_rpm < w.omega_rpm_range[1]

@@ -109,3 +109,29 @@ def test_bad_worker_count_is_an_input_error(tool, tmp_path, capsys):
     assert tool.main(["--lines", str(lines), "--out", str(tmp_path / "x"), "--workers", "0"]) == 2
     err = capsys.readouterr().err
     assert "--workers 0" in err and "Traceback" not in err
+
+
+def test_other_seeds_are_computed_afresh_and_recorded(tool, runs, tmp_path):
+    """A cached line is reused only for the same seeds: --seed-inertia-factor recomputes it (the
+    cache file then holds the factor), and the metadata names the seeds' method."""
+    import shutil
+
+    d, lines = runs
+    out = tmp_path / "f"
+    cache = tmp_path / "f.lines"
+    shutil.copytree(d / "w1.lines", cache)  # the plain seeds' lines
+    args = ["--lines", str(lines), "--out", str(out), "--cache", str(cache), "--workers", "1"]
+    assert tool.main(args + ["--no-progress", "--seed-inertia-factor", "0.1"]) == 0
+    recs = [json.loads(f.read_text()) for f in sorted(cache.glob("*.json"))]
+    assert len(recs) == 3 and {r["seed_inertia_factor"] for r in recs} == {0.1}
+    meta = json.loads((tmp_path / "f.windows.csv.meta.json").read_text())
+    assert meta["seed_method"] == {"transient_inertia_factor": 0.1}
+
+
+def test_a_bad_seed_inertia_factor_is_an_input_error(tool, tmp_path, capsys):
+    lines = tmp_path / "lines.toml"
+    lines.write_text(LINES)
+    args = ["--lines", str(lines), "--out", str(tmp_path / "x"), "--seed-inertia-factor", "2"]
+    assert tool.main(args) == 2
+    err = capsys.readouterr().err
+    assert "transient_inertia_factor = 2" in err and "Traceback" not in err

@@ -22,10 +22,17 @@ label). Writes, beside ``--out``:
 
 ``--rows`` and ``--cache`` put the rows and the finished lines elsewhere (e.g. under out/).
 
+``--seed-inertia-factor F`` marches the seeds with the reduced-inertia transient (polar inertia
+F x I_P, every steady or undecided case then confirmed with the true I_P and the seed's criteria:
+rotor_fmu.study.Method): about five times cheaper than the seed's plain TSM and it settles the
+slow low-speed transients that time out at the seed's 120 s, so the envelopes find windows there
+(docs/periodic.md compares the whole programme both ways). The ``grid_*`` columns are then that
+method's verdicts, not the plain TSM's. Default: the plain TSM.
+
 ``--lines programme`` takes the lines of the seed's whole programme (sweeps/seed_programme.toml:
 every alpha_s, B1, V, A1 of each grid block over its block's theta0 range, 376 lines):
 
-    .venv/bin/python tools/line_envelopes.py --lines programme --out out/programme
+    .venv/bin/python tools/line_envelopes.py --lines programme --out out/programme --seed-inertia-factor 0.1
 
 ``--workers N`` (default: the usable cores) hands the lines out one at a time to N processes, one
 thread each (the kernel is serial per line). Each finished line is written to the cache as it ends
@@ -171,7 +178,12 @@ def periodic_sources_sha256() -> str:
 
 
 def run_line(
-    rec: dict, cfg, resolution_deg: float, seed_step_deg: float, seed_time_s: float | None = None
+    rec: dict,
+    cfg,
+    resolution_deg: float,
+    seed_step_deg: float,
+    seed_time_s: float | None = None,
+    seed_inertia_factor: float | None = None,
 ) -> dict:
     from rotor_fmu.periodic.envelope import line_envelope
 
@@ -187,6 +199,7 @@ def run_line(
         resolution_deg=resolution_deg,
         seed_step_deg=seed_step_deg,
         seed_time_s=seed_time_s,
+        seed_method=Method(seed_inertia_factor).checked(),
     )
     rows = env.rows()
     steady = [r for r in rows if r.get("status") == "steady"]
@@ -200,6 +213,7 @@ def run_line(
         "resolution_deg": resolution_deg,
         "seed_step_deg": seed_step_deg,
         "seed_time_s": seed_time_s,
+        "seed_inertia_factor": seed_inertia_factor,
         "windows": [
             {
                 "theta0_lo_deg": w.theta0_lo_deg,
@@ -298,10 +312,10 @@ _ONE_THREAD = {
 _job: dict = {}  # the worker's line settings (set once per process by _init_worker)
 
 
-def _init_worker(cfg, resolution_deg: float, seed_step_deg: float, seed_time_s) -> None:
+def _init_worker(cfg, resolution_deg: float, seed_step_deg: float, seed_time_s, seed_inertia_factor) -> None:
     os.environ.update(_ONE_THREAD)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's: it stops the pool
-    _job.update(cfg=cfg, args=(resolution_deg, seed_step_deg, seed_time_s))
+    _job.update(cfg=cfg, args=(resolution_deg, seed_step_deg, seed_time_s, seed_inertia_factor))
 
 
 def _work(task: tuple[int, dict, str]) -> tuple[int, dict]:
@@ -319,11 +333,19 @@ def default_workers() -> int:
 
 
 def run_lines(
-    lines, cfg, line_dir: Path, resolution_deg, seed_step_deg, seed_time_s=None, workers=1, progress=True
+    lines,
+    cfg,
+    line_dir: Path,
+    resolution_deg,
+    seed_step_deg,
+    seed_time_s=None,
+    workers=1,
+    progress=True,
+    seed_inertia_factor=None,
 ):
     """The results of every line, in the lines' order: from the cache where a line is there with
-    the same line, resolution, seed step and seed time, else computed (by ``workers`` processes
-    when > 1) and cached."""
+    the same line, resolution and seeds (step, time, inertia factor), else computed (by
+    ``workers`` processes when > 1, the costliest lines first) and cached."""
     results: list = [None] * len(lines)
     todo = []
     for i, rec in enumerate(lines):
@@ -335,8 +357,9 @@ def run_lines(
                 res.get("resolution_deg"),
                 res.get("seed_step_deg"),
                 res.get("seed_time_s"),
+                res.get("seed_inertia_factor"),
             )
-            if same == (rec, resolution_deg, seed_step_deg, seed_time_s):
+            if same == (rec, resolution_deg, seed_step_deg, seed_time_s, seed_inertia_factor):
                 results[i] = res
                 continue
         todo.append((i, rec, str(f)))
@@ -355,7 +378,7 @@ def run_lines(
     workers = max(1, min(int(workers), len(todo)))
     if workers == 1:
         for i, rec, f in todo:
-            res = run_line(rec, cfg, resolution_deg, seed_step_deg, seed_time_s)
+            res = run_line(rec, cfg, resolution_deg, seed_step_deg, seed_time_s, seed_inertia_factor)
             _write_line(Path(f), res)
             results[i] = res
             done += 1
@@ -366,7 +389,9 @@ def run_lines(
     os.environ.update(_ONE_THREAD)  # spawned workers start with one thread
     try:
         pool = ctx.Pool(
-            workers, initializer=_init_worker, initargs=(cfg, resolution_deg, seed_step_deg, seed_time_s)
+            workers,
+            initializer=_init_worker,
+            initargs=(cfg, resolution_deg, seed_step_deg, seed_time_s, seed_inertia_factor),
         )
     finally:
         for k, v in saved.items():
@@ -421,6 +446,13 @@ def main(argv=None) -> int:
         help="TSM seeds for S simulated s (default: to their verdicts)",
     )
     ap.add_argument(
+        "--seed-inertia-factor",
+        type=float,
+        metavar="F",
+        help="TSM seeds by the reduced-inertia transient F x I_P, confirmed with the true I_P "
+        "(rotor_fmu.study.Method; default: the seed's plain TSM)",
+    )
+    ap.add_argument(
         "--workers",
         type=int,
         default=default_workers(),
@@ -448,6 +480,7 @@ def main(argv=None) -> int:
             "resolution_deg": args.resolution,
             "seed_step_deg": args.seed_step,
             "seed_time_s": args.seed_time,
+            "seed_method": Method(args.seed_inertia_factor).checked().as_dict(),
             "periodic_sources_sha256": periodic_sources_sha256(),
         }
         section = section_from_config(cfg)
@@ -463,6 +496,7 @@ def main(argv=None) -> int:
                 args.resolution,
                 args.seed_step,
                 seed_time_s=args.seed_time,
+                seed_inertia_factor=args.seed_inertia_factor,
                 workers=args.workers,
                 progress=not args.no_progress,
             )

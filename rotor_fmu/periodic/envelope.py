@@ -6,7 +6,10 @@ The TSM and continuation together:
 
 1. the TSM marches the line's collectives on a seed grid (``seed_step_deg``) from the seed's start
    to their verdicts (or for ``seed_time_s``); every case that settled (steady, or settled with
-   flapping beyond the limit; or still marching within the flapping bound) gives a warm start;
+   flapping beyond the limit; or still marching within the flapping bound) gives a warm start.
+   ``seed_method`` (:class:`rotor_fmu.study.Method`) says how: the seed's plain TSM (default), or
+   the reduced-inertia transient confirmed with the true inertia and the seed's criteria, which
+   settles the slow low-speed transients the seed's 120 s leave undecided (docs/periodic.md);
 2. the periodic solution of each seed is found by shooting and, unless it lies on a branch already
    traced, its branch is continued both ways across the whole collective range (through folds,
    down to the flapping bound or the rotor-speed limits), stable and unstable alike;
@@ -36,6 +39,7 @@ from dataclasses import dataclass, field
 from ..errors import InputError
 from ..rotor import RotorConfig, load_config
 from ..simulation import CaseInputs, Simulation
+from ..study.method import run_to_verdicts
 from .continuation import Branch, BranchPoint, _margins, refine_event, trace_branch
 from .rows import write_rows  # noqa: F401  (part of this module's API)
 from .section import state_on_section
@@ -266,6 +270,7 @@ def line_envelope(
     resolution_deg: float = 0.02,
     seed_step_deg: float = 0.5,
     seed_time_s: float | None = None,
+    seed_method=None,
     flap_bound_deg: float = 20.0,
     max_points: int = 400,
     progress=None,
@@ -275,8 +280,9 @@ def line_envelope(
     The seeds are the TSM's states at their verdicts (``seeds`` then holds the grid-only verdicts,
     the seed's TSM on a seed_step_deg grid), or after seed_time_s simulated seconds from the seed's
     start (faster: ten seconds bring most cases within a few rpm of where they settle, which is all
-    Newton needs; ``seeds`` then holds the status at that time). progress: called with a one-line
-    message per stage."""
+    Newton needs; ``seeds`` then holds the status at that time). seed_method: how the seeds reach
+    their verdicts (:class:`rotor_fmu.study.Method`; None: the seed's plain TSM; ``seeds`` holds
+    that method's verdicts). progress: called with a one-line message per stage."""
     if not (isinstance(resolution_deg, int | float) and 0 < resolution_deg <= 0.5):
         raise InputError(f"resolution_deg = {resolution_deg!r}: allowed 0 < resolution <= 0.5 deg")
     if not (isinstance(seed_step_deg, int | float) and seed_step_deg > 0):
@@ -291,7 +297,7 @@ def line_envelope(
     cases = [CaseInputs(t, b1_deg, alpha_s_deg, v_fts, a1_deg) for t in grid]
     sim = Simulation(cases, cfg)
     if seed_time_s is None:
-        results = sim.run()
+        results = run_to_verdicts(sim, cfg, seed_method)
     else:
         sim.advance(seed_time_s)
         results = sim.results()

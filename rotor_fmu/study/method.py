@@ -50,8 +50,14 @@ def run_cases(
     parallel: bool = False,
 ) -> list[CaseResult]:
     """Run cases as one batch with the given method: the work unit of a sweep."""
-    method = method or Method()
     sim = Simulation(list(cases), cfg, section=section, parallel=parallel)
+    return run_to_verdicts(sim, cfg, method)
+
+
+def run_to_verdicts(sim: Simulation, cfg: RotorConfig, method: Method | None = None) -> list[CaseResult]:
+    """March a Simulation of rotor file cfg from its start to every case's verdict with the given
+    method; the Simulation ends with cfg (its states are the verdicts' states)."""
+    method = method or Method()
     f = method.transient_inertia_factor
     if f is None or f == 1.0:
         return sim.run()
