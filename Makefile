@@ -33,10 +33,10 @@ demo: $(STAMP)
 	# the headline line's periodic solutions through its steady window and folds (docs/periodic.md)
 	$(VENV)/bin/rotor-fmu continue --along theta0 --from -12.9 --to -16 --alpha-s 2 --b1 -15 --v 700 --out out/headline_branch.csv --no-progress
 	$(VENV)/bin/rotor-fmu plot out/headline_branch.csv --out out
-	# the adverse schedule at the measured airspeed (goal met), then as the shipped JSBSim script, whose
-	# flapping peaks 0.01 deg beyond the seed's 5 deg at 642 ft/s (exit status 1): see docs/flight.md
+	# the adverse schedule at the measured airspeed, then as the shipped JSBSim script (its settings are
+	# JSBSim tables of the airspeed): both meet the goal (docs/flight.md)
 	$(VENV)/bin/rotor-fmu fly --schedule integration/data/schedule_adverse.csv --fmu fmus/AutorotatingRotor.fmu --out out/flight_adverse --no-progress
-	-$(VENV)/bin/rotor-fmu fly --schedule adverse --fmu fmus/AutorotatingRotor.fmu --out out/flight_adverse_script --no-progress
+	$(VENV)/bin/rotor-fmu fly --schedule adverse --fmu fmus/AutorotatingRotor.fmu --out out/flight_adverse_script --no-progress
 	# the fixed (B1 = 0) schedule is expected to miss its goal (exit status 1): see docs/flight.md
 	-$(VENV)/bin/rotor-fmu fly --schedule fixed --fmu fmus/AutorotatingRotor.fmu --out out/flight_fixed --no-progress
 

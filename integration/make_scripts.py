@@ -10,11 +10,11 @@ Deterministic: the files are committed, and a test checks they are what this wri
 * ``aircraft/compound_gyroplane/schedule_start.xml``: the schedules' start (their first airspeed).
 * ``scripts/adverse.xml``, ``scripts/fixed.xml``: the level acceleration of ``rotor-fmu fly``
   (hold the start speed 8 s, +8 ft/s^2 to 700 ft/s, hold to the end) as JSBSim events. The
-  rotor's settings follow the schedule: when the airspeed passes a schedule row, each setting
-  ramps (FG_RAMP) to the next row's value over the time the acceleration takes to get there,
-  the schedule's linear interpolation in airspeed written in time; beyond the last row they
-  hold. The speed command ramps the same way. The loops of integration/controllers.py follow
-  ``ap/airspeed-cmd-fps``, ``ap/altitude-cmd-ft`` and ``ap/alpha-s-cmd-deg``.
+  rotor's settings follow the schedule at the aircraft's true airspeed, as ``rotor-fmu fly
+  --schedule`` sets them: one continuous event sets each from a JSBSim table of
+  ``velocities/vt-fps`` (the schedule's rows: linear between them, held beyond the ends). The
+  speed command ramps (FG_RAMP) along the profile. The loops of integration/controllers.py
+  follow ``ap/airspeed-cmd-fps``, ``ap/altitude-cmd-ft`` and ``ap/alpha-s-cmd-deg``.
 """
 
 from __future__ import annotations
@@ -58,12 +58,27 @@ def _set(name: str, value: float, tc: float | None = None) -> str:
     return f'      <set name="{name}" value="{value:.4f}"{ramp}/>'
 
 
+def _table_set(name: str, v_fts, values) -> str:
+    """A <set> of name to the schedule's column as a JSBSim table of the true airspeed: linear
+    between the rows and held beyond the ends, as Schedule.at."""
+    rows = "\n".join(f"              {v:9.3f} {x:12.6f}" for v, x in zip(v_fts, values))
+    return f"""      <set name="{name}">
+        <function>
+          <table>
+            <independentVar lookup="row">velocities/vt-fps</independentVar>
+            <tableData>
+{rows}
+            </tableData>
+          </table>
+        </function>
+      </set>"""
+
+
 def script(schedule_name: str) -> str:
     sched = load_schedule(schedule_name)
     v0 = sched.v_min_fts
     ramp_s = (V_END_FTS - v0) / ACCEL_FTS2
     end_s = HOLD_S + ramp_s + END_HOLD_S
-    a0, b0, t0 = sched.at(v0)
     events = [
         f"""    <event name="start: the schedule's first row, the loops' commands">
       <condition> simulation/sim-time-sec ge 0.0 </condition>
@@ -71,9 +86,6 @@ def script(schedule_name: str) -> str:
 {_set("ap/airspeed-goal-fps", V_END_FTS)}
 {_set("ap/altitude-cmd-ft", ALTITUDE_FT)}
 {_set("ap/rotor-lift-cmd-lbs", float(sched.lift_lbf[0]))}
-{_set("ap/alpha-s-cmd-deg", a0)}
-{_set("fcs/b1-cmd-deg", b0)}
-{_set("fcs/theta0-cmd-deg", t0)}
 {_set("fcs/a1-cmd-deg", 0.0)}
     </event>""",
         f"""    <event name="accelerate: {ACCEL_FTS2:g} ft/s^2 to {V_END_FTS:g} ft/s">
@@ -81,27 +93,14 @@ def script(schedule_name: str) -> str:
 {_set("ap/airspeed-cmd-fps", V_END_FTS, ramp_s)}
     </event>""",
     ]
-    v = list(sched.v_fts)
-    for k in range(len(v) - 1):
-        tc = (v[k + 1] - v[k]) / ACCEL_FTS2
-        a, b, t = sched.at(v[k + 1])
-        # the first row's ramp starts once the acceleration has (past the hold, 2 ft/s above the
-        # hold speed: the speed loop wanders by about that while it holds)
-        if k == 0:
-            cond = f"""<condition logic="AND">
-        simulation/sim-time-sec ge {HOLD_S:g}
-        velocities/vt-fps ge {v[k] + 2.0:g}
-      </condition>"""
-        else:
-            cond = f"<condition> velocities/vt-fps ge {v[k]:g} </condition>"
-        events.append(
-            f"""    <event name="schedule: {v[k]:g} -> {v[k + 1]:g} ft/s">
-      {cond}
-{_set("ap/alpha-s-cmd-deg", a, tc)}
-{_set("fcs/b1-cmd-deg", b, tc)}
-{_set("fcs/theta0-cmd-deg", t, tc)}
+    events.append(
+        f"""    <event name="schedule: the rotor settings at the airspeed" continuous="true">
+      <condition> simulation/sim-time-sec ge 0.0 </condition>
+{_table_set("ap/alpha-s-cmd-deg", sched.v_fts, sched.alpha_s_deg)}
+{_table_set("fcs/b1-cmd-deg", sched.v_fts, sched.b1_deg)}
+{_table_set("fcs/theta0-cmd-deg", sched.v_fts, sched.theta0_deg)}
     </event>"""
-        )
+    )
     body = "\n\n".join(events)
     return f"""<?xml version="1.0"?>
 <!--

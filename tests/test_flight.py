@@ -546,3 +546,27 @@ def test_rotor_outputs_reach_the_property_tree():
     assert af["rotor/alpha-s-deg"] == pytest.approx(rec.rotor_in.alpha_s_deg)
     assert af["external_reactions/rotor-z/magnitude"] == pytest.approx(rec.force_body[2])
     rotor.close()
+
+
+@pytest.mark.parametrize("name", sch.SCHEDULE_NAMES)
+def test_a_shipped_script_sets_the_schedule_at_the_airspeed(name):
+    """The scripts' rotor settings are JSBSim tables of the true airspeed: JSBSim's own table lookup,
+    started at speeds between and beyond the schedule's rows, gives Schedule.at (numpy.interp's
+    linear interpolation, held at the ends) to the 1e-6 deg the script writes."""
+    import jsbsim
+
+    from integration.fly import SCRIPTS_DIR
+    from integration.harness import AIRCRAFT_ROOT
+
+    sched = sch.load_schedule(name)
+    v = np.asarray(sched.v_fts)
+    speeds = [v[0] - 20.0, *(0.5 * (v[:-1] + v[1:])), v[-1], v[-1] + 30.0]
+    for speed in speeds:
+        fdm = jsbsim.FGFDMExec(str(AIRCRAFT_ROOT), None)
+        fdm.set_debug_level(0)
+        assert fdm.load_script(str(SCRIPTS_DIR / f"{name}.xml"))
+        fdm["ic/vt-fps"] = speed
+        assert fdm.run_ic()
+        fdm.run()  # the script's events act at the start of the frame, on the initial airspeed
+        got = (fdm["ap/alpha-s-cmd-deg"], fdm["fcs/b1-cmd-deg"], fdm["fcs/theta0-cmd-deg"])
+        np.testing.assert_allclose(got, sched.at(speed), atol=2e-6, err_msg=f"{name} at {speed} ft/s")

@@ -16,9 +16,6 @@
       <set name="ap/airspeed-goal-fps" value="700.0000"/>
       <set name="ap/altitude-cmd-ft" value="800.0000"/>
       <set name="ap/rotor-lift-cmd-lbs" value="3000.0000"/>
-      <set name="ap/alpha-s-cmd-deg" value="5.0000"/>
-      <set name="fcs/b1-cmd-deg" value="0.0000"/>
-      <set name="fcs/theta0-cmd-deg" value="0.7324"/>
       <set name="fcs/a1-cmd-deg" value="0.0000"/>
     </event>
 
@@ -27,56 +24,59 @@
       <set name="ap/airspeed-cmd-fps" value="700.0000" action="FG_RAMP" tc="62.5000"/>
     </event>
 
-    <event name="schedule: 200 -> 300 ft/s">
-      <condition logic="AND">
-        simulation/sim-time-sec ge 8
-        velocities/vt-fps ge 202
-      </condition>
-      <set name="ap/alpha-s-cmd-deg" value="5.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/b1-cmd-deg" value="0.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/theta0-cmd-deg" value="-0.4333" action="FG_RAMP" tc="12.5000"/>
-    </event>
-
-    <event name="schedule: 300 -> 400 ft/s">
-      <condition> velocities/vt-fps ge 300 </condition>
-      <set name="ap/alpha-s-cmd-deg" value="5.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/b1-cmd-deg" value="0.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/theta0-cmd-deg" value="-1.2169" action="FG_RAMP" tc="12.5000"/>
-    </event>
-
-    <event name="schedule: 400 -> 500 ft/s">
-      <condition> velocities/vt-fps ge 400 </condition>
-      <set name="ap/alpha-s-cmd-deg" value="5.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/b1-cmd-deg" value="0.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/theta0-cmd-deg" value="-2.0089" action="FG_RAMP" tc="12.5000"/>
-    </event>
-
-    <event name="schedule: 500 -> 560 ft/s">
-      <condition> velocities/vt-fps ge 500 </condition>
-      <set name="ap/alpha-s-cmd-deg" value="5.0000" action="FG_RAMP" tc="7.5000"/>
-      <set name="fcs/b1-cmd-deg" value="0.0000" action="FG_RAMP" tc="7.5000"/>
-      <set name="fcs/theta0-cmd-deg" value="-2.6649" action="FG_RAMP" tc="7.5000"/>
-    </event>
-
-    <event name="schedule: 560 -> 620 ft/s">
-      <condition> velocities/vt-fps ge 560 </condition>
-      <set name="ap/alpha-s-cmd-deg" value="3.0000" action="FG_RAMP" tc="7.5000"/>
-      <set name="fcs/b1-cmd-deg" value="-12.0000" action="FG_RAMP" tc="7.5000"/>
-      <set name="fcs/theta0-cmd-deg" value="-11.4217" action="FG_RAMP" tc="7.5000"/>
-    </event>
-
-    <event name="schedule: 620 -> 660 ft/s">
-      <condition> velocities/vt-fps ge 620 </condition>
-      <set name="ap/alpha-s-cmd-deg" value="2.0000" action="FG_RAMP" tc="5.0000"/>
-      <set name="fcs/b1-cmd-deg" value="-15.0000" action="FG_RAMP" tc="5.0000"/>
-      <set name="fcs/theta0-cmd-deg" value="-13.3588" action="FG_RAMP" tc="5.0000"/>
-    </event>
-
-    <event name="schedule: 660 -> 700 ft/s">
-      <condition> velocities/vt-fps ge 660 </condition>
-      <set name="ap/alpha-s-cmd-deg" value="1.0000" action="FG_RAMP" tc="5.0000"/>
-      <set name="fcs/b1-cmd-deg" value="-15.0000" action="FG_RAMP" tc="5.0000"/>
-      <set name="fcs/theta0-cmd-deg" value="-12.7515" action="FG_RAMP" tc="5.0000"/>
+    <event name="schedule: the rotor settings at the airspeed" continuous="true">
+      <condition> simulation/sim-time-sec ge 0.0 </condition>
+      <set name="ap/alpha-s-cmd-deg">
+        <function>
+          <table>
+            <independentVar lookup="row">velocities/vt-fps</independentVar>
+            <tableData>
+                200.000     5.000000
+                300.000     5.000000
+                400.000     5.000000
+                500.000     5.000000
+                560.000     5.000000
+                620.000     3.000000
+                660.000     2.000000
+                700.000     1.000000
+            </tableData>
+          </table>
+        </function>
+      </set>
+      <set name="fcs/b1-cmd-deg">
+        <function>
+          <table>
+            <independentVar lookup="row">velocities/vt-fps</independentVar>
+            <tableData>
+                200.000     0.000000
+                300.000     0.000000
+                400.000     0.000000
+                500.000     0.000000
+                560.000     0.000000
+                620.000   -12.000000
+                660.000   -15.000000
+                700.000   -15.000000
+            </tableData>
+          </table>
+        </function>
+      </set>
+      <set name="fcs/theta0-cmd-deg">
+        <function>
+          <table>
+            <independentVar lookup="row">velocities/vt-fps</independentVar>
+            <tableData>
+                200.000     0.732400
+                300.000    -0.433300
+                400.000    -1.216900
+                500.000    -2.008900
+                560.000    -2.664900
+                620.000   -11.421700
+                660.000   -13.358800
+                700.000   -12.751500
+            </tableData>
+          </table>
+        </function>
+      </set>
     </event>
 
   </run>

@@ -16,9 +16,6 @@
       <set name="ap/airspeed-goal-fps" value="700.0000"/>
       <set name="ap/altitude-cmd-ft" value="800.0000"/>
       <set name="ap/rotor-lift-cmd-lbs" value="3000.0000"/>
-      <set name="ap/alpha-s-cmd-deg" value="10.0000"/>
-      <set name="fcs/b1-cmd-deg" value="0.0000"/>
-      <set name="fcs/theta0-cmd-deg" value="-1.2891"/>
       <set name="fcs/a1-cmd-deg" value="0.0000"/>
     </event>
 
@@ -27,42 +24,53 @@
       <set name="ap/airspeed-cmd-fps" value="700.0000" action="FG_RAMP" tc="62.5000"/>
     </event>
 
-    <event name="schedule: 200 -> 300 ft/s">
-      <condition logic="AND">
-        simulation/sim-time-sec ge 8
-        velocities/vt-fps ge 202
-      </condition>
-      <set name="ap/alpha-s-cmd-deg" value="5.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/b1-cmd-deg" value="0.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/theta0-cmd-deg" value="-0.4359" action="FG_RAMP" tc="12.5000"/>
-    </event>
-
-    <event name="schedule: 300 -> 400 ft/s">
-      <condition> velocities/vt-fps ge 300 </condition>
-      <set name="ap/alpha-s-cmd-deg" value="5.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/b1-cmd-deg" value="0.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/theta0-cmd-deg" value="-1.2229" action="FG_RAMP" tc="12.5000"/>
-    </event>
-
-    <event name="schedule: 400 -> 500 ft/s">
-      <condition> velocities/vt-fps ge 400 </condition>
-      <set name="ap/alpha-s-cmd-deg" value="5.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/b1-cmd-deg" value="0.0000" action="FG_RAMP" tc="12.5000"/>
-      <set name="fcs/theta0-cmd-deg" value="-2.0094" action="FG_RAMP" tc="12.5000"/>
-    </event>
-
-    <event name="schedule: 500 -> 560 ft/s">
-      <condition> velocities/vt-fps ge 500 </condition>
-      <set name="ap/alpha-s-cmd-deg" value="5.0000" action="FG_RAMP" tc="7.5000"/>
-      <set name="fcs/b1-cmd-deg" value="0.0000" action="FG_RAMP" tc="7.5000"/>
-      <set name="fcs/theta0-cmd-deg" value="-2.6665" action="FG_RAMP" tc="7.5000"/>
-    </event>
-
-    <event name="schedule: 560 -> 620 ft/s">
-      <condition> velocities/vt-fps ge 560 </condition>
-      <set name="ap/alpha-s-cmd-deg" value="5.0000" action="FG_RAMP" tc="7.5000"/>
-      <set name="fcs/b1-cmd-deg" value="0.0000" action="FG_RAMP" tc="7.5000"/>
-      <set name="fcs/theta0-cmd-deg" value="-3.2569" action="FG_RAMP" tc="7.5000"/>
+    <event name="schedule: the rotor settings at the airspeed" continuous="true">
+      <condition> simulation/sim-time-sec ge 0.0 </condition>
+      <set name="ap/alpha-s-cmd-deg">
+        <function>
+          <table>
+            <independentVar lookup="row">velocities/vt-fps</independentVar>
+            <tableData>
+                200.000    10.000000
+                300.000     5.000000
+                400.000     5.000000
+                500.000     5.000000
+                560.000     5.000000
+                620.000     5.000000
+            </tableData>
+          </table>
+        </function>
+      </set>
+      <set name="fcs/b1-cmd-deg">
+        <function>
+          <table>
+            <independentVar lookup="row">velocities/vt-fps</independentVar>
+            <tableData>
+                200.000     0.000000
+                300.000     0.000000
+                400.000     0.000000
+                500.000     0.000000
+                560.000     0.000000
+                620.000     0.000000
+            </tableData>
+          </table>
+        </function>
+      </set>
+      <set name="fcs/theta0-cmd-deg">
+        <function>
+          <table>
+            <independentVar lookup="row">velocities/vt-fps</independentVar>
+            <tableData>
+                200.000    -1.289100
+                300.000    -0.435900
+                400.000    -1.222900
+                500.000    -2.009400
+                560.000    -2.666500
+                620.000    -3.256900
+            </tableData>
+          </table>
+        </function>
+      </set>
     </event>
 
   </run>
