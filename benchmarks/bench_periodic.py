@@ -3,6 +3,7 @@
     .venv/bin/python benchmarks/bench_periodic.py               # a 100-solution branch + 4 programme lines
     .venv/bin/python benchmarks/bench_periodic.py --lines 12    # more of the programme's lines
     .venv/bin/python benchmarks/bench_periodic.py --lines all   # every line of sweeps/seed_programme.toml
+    .venv/bin/python benchmarks/bench_periodic.py --seed-inertia-factor 0.1   # reduced-inertia seeds
     .venv/bin/python benchmarks/bench_periodic.py --compare A.windows.csv B.windows.csv
 
 Measured:
@@ -95,6 +96,12 @@ def main() -> int:
         help="TSM seeds after S simulated s (default: to their verdicts)",
     )
     ap.add_argument(
+        "--seed-inertia-factor",
+        type=float,
+        metavar="F",
+        help="TSM seeds by the reduced-inertia transient F x I_P (default: the seed's plain TSM)",
+    )
+    ap.add_argument(
         "--compare",
         nargs=2,
         metavar="WINDOWS.csv",
@@ -132,6 +139,9 @@ def main() -> int:
         f"{br._cont.shooter.evaluations} revolution marches | {load()}"
     )
 
+    from rotor_fmu.study import Method
+
+    seeds = Method(args.seed_inertia_factor).checked()
     lines = programme_lines()
     n = len(lines) if args.lines == "all" else int(args.lines)
     step = max(1, len(lines) // n)
@@ -139,7 +149,7 @@ def main() -> int:
     times = []
     for a, b, v, a1, hi, lo in chosen:
         t = time.perf_counter()
-        env = line_envelope(a, b, v, hi, lo, a1_deg=a1, seed_time_s=args.seed_time)
+        env = line_envelope(a, b, v, hi, lo, a1_deg=a1, seed_time_s=args.seed_time, seed_method=seeds)
         times.append(time.perf_counter() - t)
         print(f"  {times[-1]:6.1f} s  {env.summary()}")
     mean = sum(times) / len(times)
