@@ -50,7 +50,6 @@ import json
 import math
 import operator
 import re
-import threading
 from functools import partial
 from pathlib import Path
 
@@ -120,28 +119,6 @@ def _fmu_message(exc: Exception) -> str:
 
 
 # ---------------------------------------------------------------- the slave
-
-
-def _warm_up(sim: Simulation) -> None:
-    """The engine's first call, at initialisation rather than in the first step (it loads the C
-    kernel's library), on a thread of its own. Kept from the numba-compiled engine, whose first call
-    made directly on the thread of the pythonfmu call left most host processes to abort in their
-    teardown ("corrupted double-linked list", glibc: 17 of 25 fresh fmpy hosts, 0 of 20 with this
-    thread, 0 of 10 with numba disabled); the C kernel has no such per-thread state, and the thread
-    costs nothing. tests/test_fmu.py still checks the exit of six fresh hosts."""
-    errors = []
-
-    def run():
-        try:
-            sim.advance(0.0)
-        except BaseException as exc:  # noqa: BLE001 - handed over to the calling thread
-            errors.append(exc)
-
-    worker = threading.Thread(target=run, name="rotor-fmu-warm-up")
-    worker.start()
-    worker.join()
-    if errors:
-        raise errors[0]
 
 
 class AutorotatingRotor(Fmi2Slave):
@@ -379,7 +356,7 @@ class AutorotatingRotor(Fmi2Slave):
         # fixed with the other parameters at initialization
         self._check_mach = math.isfinite(sim.section.mach_max) and not bool(params["clamp_mach"])
         self._half_dt = 0.5 * cfg.criteria.dt_s
-        _warm_up(sim)
+        sim.advance(0.0)  # the engine's first call (it loads the C kernel's library) here, not in a step
         self._update_outputs()
 
     def _check_inputs(self) -> tuple[CaseInputs | None, str | None]:

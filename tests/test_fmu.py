@@ -855,8 +855,8 @@ def test_a_host_exits_cleanly_after_the_fmu_compiled_its_engine(built, tmp_path,
     """A fresh host runs the FMU's private copy of the engine (from the copy cached in pytest's cache
     folder) and fmpy.simulate_fmu unloads the FMU library at the end: the process must exit with
     status 0. With the numba-compiled engine most such processes aborted in their teardown
-    ("corrupted double-linked list") unless rotor_fmu.fmu._warm_up's thread made the first call: the
-    host runs six times here, so that such a regression shows."""
+    ("corrupted double-linked list") unless the first call was made on a thread of its own; the C
+    kernel needs no such thread, and the host runs six times here, so that a regression shows."""
     cache = request.config.cache.mkdir("rotor-fmu-code")
     script = tmp_path / "host.py"
     script.write_text(
