@@ -209,6 +209,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=lambda a: __import__("integration.fly", fromlist=["cli_main"]).cli_main(a))
 
     _add_continue_command(sub)
+    _add_envelope_command(sub)
     # -- further subcommands register here (sweep, plot, build-fmu, fly) --
     return parser
 
@@ -257,6 +258,24 @@ def _add_continue_command(sub) -> None:
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=lambda a: __import__("rotor_fmu.periodic.cli", fromlist=["cli_main"]).cli_main(a))
+
+
+def _add_envelope_command(sub) -> None:
+    """``rotor-fmu envelope``: every steady window of lines (rotor_fmu.periodic.lines)."""
+    from .periodic.lines import add_arguments
+
+    p = sub.add_parser(
+        "envelope",
+        help="beyond the seed: every steady collective window of (alpha_s, B1, V) lines, edges to 0.02 deg",
+        description="Envelopes that cannot step over a window: TSM seeds every 0.5 deg, each seed's "
+        "periodic solution continued over the line, every change of the seed's criteria bisected to "
+        "the resolution (docs/periodic.md). Lines from a lines file (--lines FILE.toml, or "
+        "'programme'), or one line (--alpha-s, --b1, --v, --theta0 FROM,TO). Writes OUT.csv (every "
+        "solution, the sweeps' results format), OUT.windows.csv (every window and what ends it) and "
+        "OUT.lines/ (one JSON per finished line: run the same command again to resume).",
+    )
+    add_arguments(p)
+    p.set_defaults(func=lambda a: __import__("rotor_fmu.periodic.lines", fromlist=["cli_main"]).cli_main(a))
 
 
 def main(argv=None) -> int:

@@ -135,3 +135,33 @@ def test_a_bad_seed_inertia_factor_is_an_input_error(tool, tmp_path, capsys):
     assert tool.main(args) == 2
     err = capsys.readouterr().err
     assert "transient_inertia_factor = 2" in err and "Traceback" not in err
+
+
+def test_the_envelope_command_runs_one_line_as_the_api_does(tmp_path, capsys):
+    """``rotor-fmu envelope`` with one line's options: the window the API's line_envelope gives,
+    in the same files as a lines file gives; bad input is one line and exit status 2."""
+    import rotor_fmu.cli
+    from rotor_fmu.periodic.envelope import line_envelope
+
+    out = tmp_path / "one"
+    args = ["envelope", "--alpha-s", "10", "--b1", "0", "--v", "300", "--theta0=2,0.5", "--out", str(out)]
+    assert rotor_fmu.cli.main(args + ["--no-progress", "--workers", "1"]) == 0
+    rows = _table(tmp_path / "one.windows.csv")
+    env = line_envelope(10.0, 0.0, 300.0, 2.0, 0.5)
+    assert [
+        (float(r["theta0_lo_deg"]), float(r["theta0_hi_deg"]), r["lo_reason"], r["hi_reason"]) for r in rows
+    ] == [(w.theta0_lo_deg, w.theta0_hi_deg, w.lo_reason, w.hi_reason) for w in env.windows]
+    meta = json.loads((tmp_path / "one.windows.csv.meta.json").read_text())
+    assert meta["lines_file"] is None and meta["lines"] == 1
+    capsys.readouterr()
+    for bad, said in (
+        (["envelope", "--alpha-s", "10", "--out", str(out)], "--b1, --v, --theta0"),
+        (["envelope", "--lines", "x.toml", "--v", "300", "--out", str(out)], "not both"),
+        (
+            ["envelope", "--alpha-s", "1", "--b1", "0", "--v", "300", "--theta0=1", "--out", str(out)],
+            "FROM,TO",
+        ),
+    ):
+        assert rotor_fmu.cli.main(bad) == 2
+        err = capsys.readouterr().err
+        assert said in err and "Traceback" not in err
