@@ -287,6 +287,12 @@ def line_envelope(
         raise InputError(f"resolution_deg = {resolution_deg!r}: allowed 0 < resolution <= 0.5 deg")
     if not (isinstance(seed_step_deg, int | float) and seed_step_deg > 0):
         raise InputError(f"seed_step_deg = {seed_step_deg!r}: expected a number > 0 deg")
+    if (
+        seed_time_s is not None
+        and seed_method is not None
+        and seed_method.transient_inertia_factor not in (None, 1.0)
+    ):
+        raise InputError("seed_time_s and a reduced-inertia seed_method: give one of them")
     cfg = cfg if cfg is not None else load_config()
     lo, hi = sorted((float(theta0_from_deg), float(theta0_to_deg)))
     if hi - lo < resolution_deg:

@@ -503,6 +503,8 @@ def run(args, command: str, name: str = "line_envelopes") -> int:
     Errors are RotorFmuError (the caller prints them); Ctrl-C keeps the finished lines (130)."""
     if args.workers < 1:
         raise InputError(f"--workers {args.workers}: give a whole number >= 1")
+    if args.seed_time is not None and args.seed_inertia_factor is not None:
+        raise InputError("--seed-time and --seed-inertia-factor: give one of them")
     single = any(getattr(args, k) is not None for k in ("alpha_s", "b1", "v", "theta0"))
     if args.lines is not None and single:
         raise InputError("give --lines or one line's --alpha-s, --b1, --v, --theta0, not both")
