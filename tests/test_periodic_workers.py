@@ -161,6 +161,20 @@ def test_the_envelope_command_runs_one_line_as_the_api_does(tmp_path, capsys):
             ["envelope", "--alpha-s", "1", "--b1", "0", "--v", "300", "--theta0=1", "--out", str(out)],
             "FROM,TO",
         ),
+        (
+            [
+                "envelope",
+                "--lines",
+                "x.toml",
+                "--seed-time",
+                "10",
+                "--seed-inertia-factor",
+                "0.1",
+                "--out",
+                str(out),
+            ],
+            "give one of them",
+        ),
     ):
         assert rotor_fmu.cli.main(bad) == 2
         err = capsys.readouterr().err
