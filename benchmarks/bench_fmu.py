@@ -96,7 +96,7 @@ class NullRotor(Fmi2Slave):
 def _null_fmu(tmp: Path) -> Path:
     from pythonfmu import FmuBuilder
 
-    from rotor_fmu.fmu_variables import INPUTS, OUTPUTS
+    from rotor_fmu.fmu.variables import INPUTS, OUTPUTS
 
     spec = [(v.name, v.type, v.causality) for v in INPUTS + OUTPUTS]
     tmp.mkdir(parents=True, exist_ok=True)
@@ -162,8 +162,8 @@ def _native_rows(cfg, T, h, tmp: Path, runs: int) -> tuple[list, list]:
     import fmpy
     from fmpy import read_model_description
 
-    from rotor_fmu.fmu_native import build_native_fmu
-    from rotor_fmu.fmu_variables import BY_NAME, NATIVE_MODEL_NAME, native_guid
+    from rotor_fmu.fmu.native import build_native_fmu
+    from rotor_fmu.fmu.variables import BY_NAME, NATIVE_MODEL_NAME, native_guid
 
     print("building the native FMU ...", file=sys.stderr)
     path = build_native_fmu(tmp / "native", cfg=cfg)
@@ -245,7 +245,7 @@ def main(argv=None) -> int:
     import fmpy
     from fmpy import read_model_description
 
-    from rotor_fmu.fmu_build import build_fmu
+    from rotor_fmu.fmu.build import build_fmu
     from rotor_fmu.rotor import load_config
     from rotor_fmu.simulation import CaseInputs, Simulation
 

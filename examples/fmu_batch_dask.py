@@ -1,7 +1,7 @@
 """A parameter variation of the AutorotatingRotor FMU through fmpy on Dask.
 
 The pattern of fmpy's own example (fmpy/examples/parameter_variation.py), through
-rotor_fmu.fmu_batch: extract the FMU once, split the cases into chunks of a dask.bag,
+rotor_fmu.fmu.batch: extract the FMU once, split the cases into chunks of a dask.bag,
 instantiate the FMU once per chunk and reset it between cases. The FMU runs with
 stop_at_verdict = true (the seed's TSM run, sec. 3.1), so each case ends at its verdict.
 
@@ -22,7 +22,7 @@ import sys
 import time
 
 from rotor_fmu.errors import RotorFmuError
-from rotor_fmu.fmu_batch import run_fmu_cases
+from rotor_fmu.fmu.batch import run_fmu_cases
 from rotor_fmu.simulation import CaseInputs
 from rotor_fmu.sweep import parse_axis
 

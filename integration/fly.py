@@ -114,7 +114,7 @@ class FlightResult:
 
 def find_or_build_fmu(out_dir: Path, fmu_path=None, rotor_cfg=None) -> Path:
     """An explicit FMU path, else a fresh ``out_dir/AutorotatingRotor.fmu`` built from this
-    checkout for ``rotor_cfg`` (default: the seed's rotor; ``rotor_fmu.fmu_build.build_fmu``,
+    checkout for ``rotor_cfg`` (default: the seed's rotor; ``rotor_fmu.fmu.build.build_fmu``,
     under a second), so the FMU flown is never a stale one."""
     if fmu_path is not None:
         p = Path(fmu_path)
@@ -122,10 +122,10 @@ def find_or_build_fmu(out_dir: Path, fmu_path=None, rotor_cfg=None) -> Path:
             raise FlightError(f"FMU {p}: no such file")
         return p
     try:
-        from rotor_fmu.fmu_build import build_fmu
+        from rotor_fmu.fmu.build import build_fmu
     except ImportError as exc:
         raise FlightError(
-            "the FMU builder (rotor_fmu.fmu_build) is not available; use --rotor-backend native"
+            "the FMU builder (rotor_fmu.fmu.build) is not available; use --rotor-backend native"
         ) from exc
     try:
         return Path(build_fmu(Path(out_dir), cfg=rotor_cfg))

@@ -44,7 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from rotor_fmu.errors import RotorFmuError
-from rotor_fmu.fmu_variables import HUB_RATE_FIELDS, INPUT_FIELDS, OUTPUT_KEYS
+from rotor_fmu.fmu.variables import HUB_RATE_FIELDS, INPUT_FIELDS, OUTPUT_KEYS
 from rotor_fmu.units import DEG
 from rotor_fmu.verdicts import FAILURES, NAMES
 
@@ -212,7 +212,7 @@ class FmuRotor:
     """The AutorotatingRotor FMU (FMI 2.0 co-simulation) through fmpy's FMU2Slave."""
 
     name = "fmu"
-    # FMU variable -> CaseInputs field / the native backend's output key (rotor_fmu.fmu_variables)
+    # FMU variable -> CaseInputs field / the native backend's output key (rotor_fmu.fmu.variables)
     INPUTS = {**INPUT_FIELDS, **HUB_RATE_FIELDS}
     OUTPUTS = {
         name: OUTPUT_KEYS.get(name, name)

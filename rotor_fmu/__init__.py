@@ -42,7 +42,7 @@ _EXPORTS = {
     "run_case": "simulation",
     "run_batch": "simulation",
     "run_sweep": "sweep",
-    "build_fmu": "fmu_build",
+    "build_fmu": "fmu.build",
     "Verdict": "verdicts",
     "InputError": "errors",
 }

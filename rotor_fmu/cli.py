@@ -165,7 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE.toml",
         help="rotor giving the FMU's parameter defaults (default: the seed's Table 1)",
     )
-    p.set_defaults(func=_module_command("fmu_build"))
+    p.set_defaults(func=_module_command("fmu.build"))
 
     p = sub.add_parser(
         "fly",

@@ -1,4 +1,4 @@
-/* Prints the kernel arrays rotor_fmu/native/c81_section.c makes of a C81 file (%.17g, one value a
+/* Prints the kernel arrays rotor_fmu/fmu/sources/c81_section.c makes of a C81 file (%.17g, one value a
  * line: kind, n_alpha, n_mach, alpha_rad..., mach..., cl..., cd...), or "error MESSAGE"; for
  * tests/test_fmu_native.py, which compares them with the Python engine's. */
 #include <stdio.h>

@@ -95,7 +95,7 @@ def cheap_cfg():
 def _built(out_dir, **kwargs):
     fmpy = pytest.importorskip("fmpy")
     pytest.importorskip("pythonfmu")
-    from rotor_fmu.fmu_build import build_fmu
+    from rotor_fmu.fmu.build import build_fmu
 
     path = build_fmu(out_dir, **kwargs)
     return path, fmpy.read_model_description(str(path)), fmpy.extract(str(path))
@@ -119,7 +119,7 @@ def default_fmu(tmp_path_factory):
 def reduced_native_fmu(tmp_path_factory, reduced_rotor_file):
     """(path, model description, unzip directory) of the reduced rotor's native (C) FMU."""
     fmpy = pytest.importorskip("fmpy")
-    fmu_native = pytest.importorskip("rotor_fmu.fmu_native")
+    fmu_native = pytest.importorskip("rotor_fmu.fmu.native")
     path = fmu_native.build_native_fmu(
         tmp_path_factory.mktemp("reduced_native_fmu"), rotor_file=reduced_rotor_file
     )

@@ -316,7 +316,7 @@ def test_cli_fly_reports_bad_input_in_one_line(capsys):
 def test_fmu_backend_gives_the_native_engine_s_outputs(tmp_path):
     """The FMU wraps the same engine: driven through fmpy with the same inputs it must give the
     native backend's outputs (the FMU helper's tests check the FMU itself)."""
-    fmu_build = pytest.importorskip("rotor_fmu.fmu_build", reason="the FMU builder is not there")
+    fmu_build = pytest.importorskip("rotor_fmu.fmu.build", reason="the FMU builder is not there")
     from integration.harness import FmuRotor
 
     path = fmu_build.build_fmu(tmp_path)
@@ -367,7 +367,7 @@ def test_fmu_backend_gives_the_native_engine_s_outputs(tmp_path):
 def test_a_non_seed_rotor_flies_through_the_fmu_backend(tmp_path):
     """make_backend builds the FMU for the rotor it is given: a rotor with a 10 % wider chord
     gives, through the FMU, the native engine's loads for that rotor, not the seed's."""
-    pytest.importorskip("rotor_fmu.fmu_build")
+    pytest.importorskip("rotor_fmu.fmu.build")
     from integration.fly import make_backend
     from rotor_fmu.rotor import load_config
 

@@ -7,7 +7,7 @@ verdict in under 20 s of simulated time instead of 80-120 s. The FMU is driven t
 (FMU2Slave, simulate_fmu), i.e. through pythonfmu's binary, as any host would.
 
 "Equal" below means bit for bit: the FMU runs the very engine code the reference runs (the
-test process has imported that same rotor_fmu, so the FMU uses it, see rotor_fmu/fmu_entry.py),
+test process has imported that same rotor_fmu, so the FMU uses it, see rotor_fmu/fmu/entry.py),
 with the same inputs, so any difference is a bug in the FMU layer.
 """
 
@@ -34,9 +34,9 @@ from fmpy import read_model_description  # noqa: E402
 from fmpy.fmi1 import FMICallException  # noqa: E402
 from fmpy.fmi2 import FMU2Slave, fmi2Discard  # noqa: E402
 
-from rotor_fmu import fmu as fmu_module  # noqa: E402
 from rotor_fmu import tsm  # noqa: E402
-from rotor_fmu.fmu_batch import capturing_callbacks  # noqa: E402
+from rotor_fmu.fmu import slave as fmu_module  # noqa: E402
+from rotor_fmu.fmu.batch import capturing_callbacks  # noqa: E402
 from rotor_fmu.rotor import load_config  # noqa: E402
 from rotor_fmu.simulation import CaseInputs, Simulation  # noqa: E402
 
@@ -609,7 +609,7 @@ def test_mach_beyond_the_table_discards_unless_clamped(built, tmp_path):
 
 def _fmu_state(inst) -> dict:
     """The instance's whole FMU state, through fmi2SerializeFMUstate."""
-    from rotor_fmu.fmu_entry import state_from_bytes
+    from rotor_fmu.fmu.entry import state_from_bytes
 
     state = inst.fmu.getFMUstate()
     data = bytes(inst.fmu.serializeFMUstate(state))
@@ -824,7 +824,7 @@ def test_the_fmu_runs_its_own_code_without_rotor_fmu(built, tmp_path):
     assert got["canonical"] == [] and len(got["private"]) > 3
     cid = zipfile.ZipFile(built[0]).read("resources/rotor_fmu_code/CODE_ID").decode().strip()
     copy = tmp_path / "cache" / "fmu-code" / cid[:32] / "rotor_fmu"
-    assert (copy / "tsm.py").is_file() and (copy / "fmu.py").is_file()
+    assert (copy / "tsm.py").is_file() and (copy / "fmu" / "slave.py").is_file()
     sim = native(rotor_for_tests(), CaseInputs(1.5, 0.0, 10.0, 200.0))
     sim.advance(0.3)
     inst = sim.instantaneous(0)

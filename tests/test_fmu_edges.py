@@ -33,8 +33,8 @@ pytest.importorskip("pythonfmu")
 from fmpy.fmi1 import FMICallException  # noqa: E402
 from fmpy.fmi2 import FMU2Slave, fmi2Discard, fmi2Error, fmi2OK  # noqa: E402
 
-from rotor_fmu.fmu_batch import capturing_callbacks  # noqa: E402
-from rotor_fmu.fmu_entry import state_from_bytes  # noqa: E402
+from rotor_fmu.fmu.batch import capturing_callbacks  # noqa: E402
+from rotor_fmu.fmu.entry import state_from_bytes  # noqa: E402
 
 H = 0.01
 

@@ -1,6 +1,6 @@
 """The AutorotatingRotor FMU in hosts other than a single fmpy instance:
 
-* the fmpy batch-run pattern on Dask (rotor_fmu.fmu_batch) gives the verdicts of ``rotor-fmu sweep``;
+* the fmpy batch-run pattern on Dask (rotor_fmu.fmu.batch) gives the verdicts of ``rotor-fmu sweep``;
 * OSP's libcosim (libcosimpy, a C++ co-simulation engine) imports and runs the FMU and gets the
   engine's numbers.
 
@@ -21,7 +21,7 @@ import pytest
 pytest.importorskip("fmpy")
 pytest.importorskip("pythonfmu")
 
-from rotor_fmu.fmu_batch import run_fmu_cases  # noqa: E402
+from rotor_fmu.fmu.batch import run_fmu_cases  # noqa: E402
 from rotor_fmu.rotor import load_config  # noqa: E402
 from rotor_fmu.simulation import CaseInputs, Simulation  # noqa: E402
 

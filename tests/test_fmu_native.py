@@ -7,7 +7,7 @@
 * fmpy: validate clean; the engine's numbers; bad input answered with fmi2Discard and a message
   naming the variable and value; fmpy compiles the FMU from its sources/ and gets the same bits;
 * OSP libcosim (libcosimpy) imports and runs it;
-* the fmpy batch runner (rotor_fmu.fmu_batch) with stop_at_verdict gives the engine's verdicts.
+* the fmpy batch runner (rotor_fmu.fmu.batch) with stop_at_verdict gives the engine's verdicts.
 
 Rotors: the seed rotor with the NACA 0012 table (read in C: the kernel's arrays bit for bit those
 of the Python engine), and the linear-section test rotor of tests/test_fmu_hosts.py.
@@ -27,9 +27,9 @@ import pytest
 
 fmpy = pytest.importorskip("fmpy")
 
-from rotor_fmu import fmu_native  # noqa: E402
-from rotor_fmu.fmu_batch import capturing_callbacks, run_fmu_cases  # noqa: E402
-from rotor_fmu.fmu_variables import BY_NAME, NATIVE_MODEL_NAME, VERDICT_CODES, native_guid  # noqa: E402
+from rotor_fmu.fmu import native as fmu_native  # noqa: E402
+from rotor_fmu.fmu.batch import capturing_callbacks, run_fmu_cases  # noqa: E402
+from rotor_fmu.fmu.variables import BY_NAME, NATIVE_MODEL_NAME, VERDICT_CODES, native_guid  # noqa: E402
 from rotor_fmu.rotor import load_config  # noqa: E402
 from rotor_fmu.simulation import CaseInputs, Simulation, run_case  # noqa: E402
 

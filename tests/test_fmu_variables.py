@@ -1,4 +1,4 @@
-"""The one FMU variable table (rotor_fmu.fmu_variables): its C header is what it generates, it
+"""The one FMU variable table (rotor_fmu.fmu.variables): its C header is what it generates, it
 imports neither pythonfmu nor numpy, and its limits, fields, keys and verdict codes are the engine's."""
 
 import dataclasses
@@ -8,20 +8,20 @@ import sys
 
 import pytest
 
-from rotor_fmu import fmu_variables as fv
 from rotor_fmu import tsm
 from rotor_fmu.errors import InputError
+from rotor_fmu.fmu import variables as fv
 from rotor_fmu.limits import INPUT_LIMITS
 from rotor_fmu.simulation import REVOLUTION_KEYS, STEP_KEYS, CaseInputs
 
 
 def test_committed_c_header_is_what_the_table_generates():
-    assert fv.C_HEADER.read_text() == fv.c_header(), "run: python -m rotor_fmu.fmu_variables"
+    assert fv.C_HEADER.read_text() == fv.c_header(), "run: python -m rotor_fmu.fmu.variables"
 
 
 def test_the_table_imports_neither_pythonfmu_nor_numpy():
     code = (
-        "import sys, rotor_fmu.fmu_variables; "
+        "import sys, rotor_fmu.fmu.variables; "
         "print(sorted(m for m in ('pythonfmu', 'numpy') if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
@@ -63,7 +63,7 @@ def test_engine_and_fmu_share_each_limit(name):
 
 
 def test_the_native_model_handles_every_variable_of_the_table():
-    """A variable added to the table needs its line in the native model (rotor_fmu/native/
+    """A variable added to the table needs its line in the native model (rotor_fmu/fmu/sources/
     rotor_model.c): an input passed to the kernel, a parameter to its set-up, an output computed.
     Each variable's value reference name must appear there, else the native FMU would declare it and
     leave it at its start value."""

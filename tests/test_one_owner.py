@@ -46,8 +46,8 @@ def test_fmu_declares_the_engine_limits():
     pytest.importorskip("pythonfmu")
     import xml.etree.ElementTree as ET
 
-    from rotor_fmu.fmu import INPUTS
-    from rotor_fmu.fmu_build import complete_model_description
+    from rotor_fmu.fmu.build import complete_model_description
+    from rotor_fmu.fmu.slave import INPUTS
 
     xml = ["<fmiModelDescription><CoSimulation/><ModelVariables>"]
     for v in INPUTS:

@@ -2,11 +2,11 @@
 
 Names, types, causality, units (with their SI definitions), descriptions, value
 references, the input limits and the verdict codes of both FMUs -- the pythonfmu
-``AutorotatingRotor`` (:mod:`rotor_fmu.fmu`) and the native ``AutorotatingRotorNative``
-(C, :mod:`rotor_fmu.fmu_native`) -- and of their users: the builders, the batch runner
-(:mod:`rotor_fmu.fmu_batch`) and the flight harness's ``FmuRotor``. This module imports
+``AutorotatingRotor`` (:mod:`rotor_fmu.fmu.slave`) and the native ``AutorotatingRotorNative``
+(C, :mod:`rotor_fmu.fmu.native`) -- and of their users: the builders, the batch runner
+(:mod:`rotor_fmu.fmu.batch`) and the flight harness's ``FmuRotor``. This module imports
 neither pythonfmu nor numpy. :func:`c_header` writes the same table as the C header
-``rotor_fmu/native/fmu_variables.h`` (committed; ``python -m rotor_fmu.fmu_variables``
+``rotor_fmu/fmu/sources/fmu_variables.h`` (committed; ``python -m rotor_fmu.fmu.variables``
 writes it again and a test checks that it is fresh).
 
 Adding a variable is one entry below: inputs carry the CaseInputs field they set (the hub
@@ -22,10 +22,10 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from .limits import HUB_RATE_LIMITS as _HUB_RATE_LIMITS
-from .limits import INPUT_LIMITS as _CASE_LIMITS
-from .units import DEG, FT_M, G_FTS2, HP_FTLBFS, LBF_N, RPM, SLUG_KG
-from .verdicts import CODES, FAILURES, NAMES  # noqa: F401 - FAILURES re-exported
+from ..limits import HUB_RATE_LIMITS as _HUB_RATE_LIMITS
+from ..limits import INPUT_LIMITS as _CASE_LIMITS
+from ..units import DEG, FT_M, G_FTS2, HP_FTLBFS, LBF_N, RPM, SLUG_KG
+from ..verdicts import CODES, FAILURES, NAMES  # noqa: F401 - FAILURES re-exported
 
 MODEL_NAME = "AutorotatingRotor"  # the pythonfmu FMU
 NATIVE_MODEL_NAME = "AutorotatingRotorNative"  # the native (C) FMU
@@ -566,7 +566,7 @@ def variables_markdown() -> str:
 
 
 # ---------------------------------------------------------------- the C header
-C_HEADER = Path(__file__).resolve().parent / "native" / "fmu_variables.h"
+C_HEADER = Path(__file__).resolve().parent / "sources" / "fmu_variables.h"
 
 
 def _c_name(name: str) -> str:
@@ -587,7 +587,7 @@ def native_guid() -> str:
     import hashlib
     import uuid
 
-    from . import __version__
+    from .. import __version__
 
     text = repr((NATIVE_MODEL_NAME, __version__, VARIABLES, VERDICT_CODES))
     return "{" + str(uuid.UUID(hashlib.sha256(text.encode()).hexdigest()[:32])) + "}"
@@ -599,8 +599,8 @@ def c_header() -> str:
     # the inputs come first: value references 0 .. RF_N_INPUTS - 1 (the native model relies on it)
     assert all(v.value_reference == i for i, v in enumerate(INPUTS))
     lines = [
-        "/* The FMU variable table (rotor_fmu/fmu_variables.py) as C. GENERATED: do not edit;",
-        " * `python -m rotor_fmu.fmu_variables` writes it again. */",
+        "/* The FMU variable table (rotor_fmu/fmu/variables.py) as C. GENERATED: do not edit;",
+        " * `python -m rotor_fmu.fmu.variables` writes it again. */",
         "#ifndef ROTOR_FMU_VARIABLES_H",
         "#define ROTOR_FMU_VARIABLES_H",
         "",

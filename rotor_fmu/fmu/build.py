@@ -1,13 +1,13 @@
 """``rotor-fmu build-fmu``: pack the AutorotatingRotor slave into an FMI 2.0 co-simulation FMU
-(and, beside it, the native AutorotatingRotorNative FMU: :mod:`rotor_fmu.fmu_native`).
+(and, beside it, the native AutorotatingRotorNative FMU: :mod:`rotor_fmu.fmu.native`).
 
-pythonfmu's builder packs the slave module (:mod:`rotor_fmu.fmu_entry`, as
+pythonfmu's builder packs the slave module (:mod:`rotor_fmu.fmu.entry`, as
 ``resources/AutorotatingRotor.py``), pythonfmu itself and its binaries (linux64, win64);
 this module stages what else travels in the FMU's resources and then completes the
 model description, which pythonfmu leaves without units:
 
 * ``rotor_fmu_code/rotor_fmu/``: the rotor_fmu package (every .py file and its data),
-  ``rotor_fmu_code/CODE_ID``: the package's hash (see :mod:`rotor_fmu.fmu_entry`);
+  ``rotor_fmu_code/CODE_ID``: the package's hash (see :mod:`rotor_fmu.fmu.entry`);
 * ``rotor.json``: the rotor the FMU was built with (the parameters' start values);
 * ``tables/<name>.c81``: its airfoil table, unless the rotor uses the linear section.
 
@@ -28,9 +28,9 @@ import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
-from . import __version__
-from .errors import InputError, RotorFmuError
-from .rotor import RotorConfig, load_config
+from .. import __version__
+from ..errors import InputError, RotorFmuError
+from ..rotor import RotorConfig, load_config
 
 DEFAULT_OUT_DIR = "fmus"
 
@@ -64,8 +64,9 @@ def build_fmu(
     Path
         The FMU's path.
     """
-    from . import fmu, fmu_entry
-    from .airfoil import section_from_config
+    from ..airfoil import section_from_config
+    from . import entry as fmu_entry
+    from . import slave as fmu
 
     builder = _pythonfmu()
     if cfg is None:
@@ -79,7 +80,7 @@ def build_fmu(
     except OSError as exc:
         raise InputError(f"--out {str(out_dir)!r}: cannot write there ({exc.strerror})") from None
     section_from_config(cfg)  # the table exists and reads (InputError/C81FormatError otherwise)
-    package_dir = Path(fmu_entry.__file__).resolve().parent
+    package_dir = Path(fmu_entry.__file__).resolve().parent.parent  # rotor_fmu/
     target = out_dir / f"{fmu.MODEL_NAME}.fmu"
 
     with tempfile.TemporaryDirectory(prefix="rotor-fmu-build-") as tmp:
@@ -101,7 +102,7 @@ def build_fmu(
             project_files.append(stage / "tables")
         (stage / fmu.CONFIG_FILE).write_text(json.dumps(fmu.config_to_dict(cfg, table=table), indent=1))
         script = stage / f"{fmu.MODEL_NAME}.py"
-        shutil.copy2(package_dir / "fmu_entry.py", script)
+        shutil.copy2(fmu_entry.__file__, script)
 
         built = Path(tmp) / "out"
         had_path = list(sys.path)
@@ -125,7 +126,7 @@ def build_fmu(
 
 def complete_model_description(xml: bytes) -> bytes:
     """Units, declared types, input ranges and initial unknowns (see the module docstring)."""
-    from .fmu_variables import INPUT_LIMITS, VARIABLES
+    from .variables import INPUT_LIMITS, VARIABLES
 
     root = ET.fromstring(xml)
     specs = {v.name: v for v in VARIABLES}
@@ -162,8 +163,8 @@ def complete_model_description(xml: bytes) -> bytes:
 
 def unit_and_type_definitions(variables) -> tuple[ET.Element, ET.Element]:
     """The UnitDefinitions and TypeDefinitions elements of these variables' units and declared types
-    (SI base-unit exponents and factors, rotor_fmu.fmu_variables.UNITS)."""
-    from .fmu_variables import UNITS
+    (SI base-unit exponents and factors, rotor_fmu.fmu.variables.UNITS)."""
+    from .variables import UNITS
 
     used_units, used_types = [], {}
     for spec in variables:
@@ -201,7 +202,7 @@ def _rewrite_model_description(fmu_path: Path, transform) -> None:
 
 def cli_main(args) -> int:
     """``rotor-fmu build-fmu [--out DIR] [--rotor FILE]``: both FMUs, side by side."""
-    from .fmu_native import build_native_fmu
+    from .native import build_native_fmu
 
     cfg = load_config(args.rotor)
     print(build_fmu(args.out, cfg=cfg))

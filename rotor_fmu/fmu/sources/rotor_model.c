@@ -1,5 +1,5 @@
 /* The AutorotatingRotorNative model (see rotor_model.h): parameters -> the TSM kernel's set-up
- * (Simulation._build_rotor), communication steps (AutorotatingRotor.do_step in rotor_fmu/fmu.py)
+ * (Simulation._build_rotor), communication steps (AutorotatingRotor.do_step in rotor_fmu/fmu/slave.py)
  * and the outputs (Simulation.step_values and revolution_values: sec. 2.2.1, 2.2.2). */
 #include "rotor_model.h"
 

@@ -1,19 +1,19 @@
 """The native FMU ``AutorotatingRotorNative.fmu``: the TSM kernel in C behind FMI 2.0 co-simulation.
 
 No Python inside: the FMU is the C kernel (``rotor_fmu/kernel/``), the model and FMI plumbing
-(``rotor_fmu/native/``) and the standard's FMI 2.0 headers, compiled here into
+(``rotor_fmu/fmu/sources/``) and the standard's FMI 2.0 headers, compiled here into
 ``binaries/linux64/AutorotatingRotorNative.so`` (and ``binaries/win64/...dll`` when the
 mingw-w64 cross-compiler is installed), with every source file under ``sources/`` and listed in
 the model description's ``SourceFiles`` so that a host (fmpy's ``compile``) can build it for
 another platform. Its variables, units, value references, limits and verdict codes are those of
-:mod:`rotor_fmu.fmu_variables`, the same as the pythonfmu ``AutorotatingRotor.fmu``.
+:mod:`rotor_fmu.fmu.variables`, the same as the pythonfmu ``AutorotatingRotor.fmu``.
 
 ``resources/`` holds what the C side reads at instantiation:
 
 * ``parameters.txt``: the start value of every input and parameter (the rotor it was built with),
   one ``name value`` line each, and ``name@table x0 v0 x1 v1 ...`` for a chord or twist table;
 * ``tables/<name>.c81``: the rotor's airfoil table. The native FMU reads it in C
-  (``rotor_fmu/native/c81_section.c``) into the arrays the kernel takes, exactly as the Python
+  (``rotor_fmu/fmu/sources/c81_section.c``) into the arrays the kernel takes, exactly as the Python
   engine makes them (:meth:`rotor_fmu.airfoil.Section.kernel_args`), so any C81 table named by
   ``airfoil.table`` gives the engine's numbers.
 """
@@ -29,9 +29,10 @@ import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
-from . import __version__
-from .errors import InputError, RotorFmuError
-from .fmu_variables import (
+from .. import __version__
+from ..errors import InputError, RotorFmuError
+from ..rotor import RotorConfig, config_to_dict, load_config
+from .variables import (
     DEFAULT_INPUTS,
     DEFAULT_STEP_S,
     DEFAULT_STOP_TIME_S,
@@ -43,10 +44,9 @@ from .fmu_variables import (
     native_guid,
     parameter_starts,
 )
-from .rotor import RotorConfig, config_to_dict, load_config
 
-PACKAGE_DIR = Path(__file__).resolve().parent
-NATIVE_DIR = PACKAGE_DIR / "native"
+PACKAGE_DIR = Path(__file__).resolve().parent.parent
+NATIVE_DIR = Path(__file__).resolve().parent / "sources"
 KERNEL_DIR = PACKAGE_DIR / "kernel"
 PARAMETER_FILE = "parameters.txt"
 # C flags: those of the kernel's own build (setup.py) that decide the numbers: no contraction of
@@ -126,7 +126,7 @@ def parameters_text(data: dict) -> str:
 
 def model_description(data: dict, source_names: list[str]) -> bytes:
     """modelDescription.xml of the native FMU for a rotor dict."""
-    from .fmu_build import unit_and_type_definitions
+    from .build import unit_and_type_definitions
 
     starts = parameter_starts(data)
     air = data["air"]
@@ -225,7 +225,7 @@ def build_native_fmu(
     """Write ``out_dir/AutorotatingRotorNative.fmu`` for the rotor ``cfg`` (or ``rotor_file``;
     default: the seed's Table 1 rotor). ``windows``: also a win64 binary (None: when the mingw-w64
     cross-compiler is installed). Returns the FMU's path."""
-    from .airfoil import section_from_config
+    from ..airfoil import section_from_config
 
     if cfg is None:
         cfg = load_config(rotor_file)

@@ -3,7 +3,7 @@
  *
  * The model holds every variable's value by value reference, the kernel's arrays for one case,
  * and what a communication step needs (the engine clock's origin, the last finite outputs). Its
- * behaviour is the pythonfmu AutorotatingRotor's (rotor_fmu/fmu.py): same variables, units,
+ * behaviour is the pythonfmu AutorotatingRotor's (rotor_fmu/fmu/slave.py): same variables, units,
  * input limits, messages, verdicts and step semantics. */
 #ifndef ROTOR_MODEL_H
 #define ROTOR_MODEL_H
@@ -85,7 +85,7 @@ void rf_setup_experiment(rf_model *m, double start_time);
 /* Build the engine from the parameters (RF_OK; RF_ERROR with a logged message naming the
  * parameter and value when they are not allowed). */
 int rf_initialize(rf_model *m);
-/* One communication step (rotor_fmu/fmu.py's do_step): RF_OK, RF_WARNING, RF_DISCARD (bad
+/* One communication step (rotor_fmu/fmu/slave.py's do_step): RF_OK, RF_WARNING, RF_DISCARD (bad
  * input, Mach beyond the table: the state is as before) or RF_ERROR. */
 int rf_do_step(rf_model *m, double t, double h);
 

@@ -1,5 +1,5 @@
-/* The FMU variable table (rotor_fmu/fmu_variables.py) as C. GENERATED: do not edit;
- * `python -m rotor_fmu.fmu_variables` writes it again. */
+/* The FMU variable table (rotor_fmu/fmu/variables.py) as C. GENERATED: do not edit;
+ * `python -m rotor_fmu.fmu.variables` writes it again. */
 #ifndef ROTOR_FMU_VARIABLES_H
 #define ROTOR_FMU_VARIABLES_H
 

@@ -3,7 +3,7 @@
 :class:`AutorotatingRotor` is a :class:`pythonfmu.Fmi2Slave`. It holds one
 :class:`rotor_fmu.simulation.Simulation` with one case and no physics of its own:
 every number it outputs comes from the engine (seed sec. 2). ``rotor-fmu build-fmu``
-(:mod:`rotor_fmu.fmu_build`) packs it, with the rotor_fmu code and the airfoil
+(:mod:`rotor_fmu.fmu.build`) packs it, with the rotor_fmu code and the airfoil
 table, into ``AutorotatingRotor.fmu``.
 
 FMI behaviour
@@ -66,10 +66,14 @@ from pythonfmu import (
 )
 from pythonfmu.enums import Fmi2Status
 
-from . import __version__, tsm
-from .errors import RotorFmuError
-from .fmu_entry import state_from_bytes, state_to_bytes
-from .fmu_variables import (  # noqa: F401 - re-exported: the names fmu users have imported from here
+from .. import __version__, tsm
+from ..errors import RotorFmuError
+from ..rotor import RotorConfig, config_from_dict, config_to_dict, load_config
+from ..simulation import REVOLUTION_KEYS, STEP_KEYS, CaseInputs, Simulation
+from ..units import DEG, RPM
+from ..verdicts import NAMES as VERDICT_NAMES
+from .entry import state_from_bytes, state_to_bytes
+from .variables import (  # noqa: F401 - re-exported: the names fmu users have imported from here
     BY_NAME,
     CONFIG_FILE,
     DEFAULT_INPUTS,
@@ -92,12 +96,8 @@ from .fmu_variables import (  # noqa: F401 - re-exported: the names fmu users ha
     parameter_starts,
     variables_markdown,
 )
-from .rotor import RotorConfig, config_from_dict, config_to_dict, load_config
-from .simulation import REVOLUTION_KEYS, STEP_KEYS, CaseInputs, Simulation
-from .units import DEG, RPM
-from .verdicts import NAMES as VERDICT_NAMES
 
-# The variable table (names, units, value references, limits, verdict codes): rotor_fmu.fmu_variables
+# The variable table (names, units, value references, limits, verdict codes): rotor_fmu.fmu.variables
 _REAL_OUTPUTS = REAL_OUTPUTS
 _DISCRETE_OUTPUTS = DISCRETE_OUTPUTS
 _DIVERGED, _VERDICT, _MACH_CLAMPED = 1, 2, 3  # in _DISCRETE_OUTPUTS (steady first)
@@ -622,7 +622,7 @@ class AutorotatingRotor(Fmi2Slave):
         self._discrete_out[:] = [outputs[v.name] for v in _DISCRETE_OUTPUTS]
         self._inputs_dirty, self._revolution_key = True, None
 
-    # serialisation (fmi2SerializeFMUstate): numpy arrays and JSON, see rotor_fmu.fmu_entry
+    # serialisation (fmi2SerializeFMUstate): numpy arrays and JSON, see rotor_fmu.fmu.entry
     _fmu_state_to_bytes = staticmethod(state_to_bytes)
     _fmu_state_from_bytes = staticmethod(state_from_bytes)
 

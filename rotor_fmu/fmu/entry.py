@@ -20,7 +20,7 @@ the instance's resources folder; that stand-in returns an instance of
    unpacked resources.
 
 Only the standard library is used here; the package itself needs numpy and its compiled C kernel.
-Imported under its own name (``rotor_fmu.fmu_entry``), this module only provides
+Imported under its own name (``rotor_fmu.fmu.entry``), this module only provides
 :func:`code_id` and :func:`packaged_files` to the builder.
 """
 
@@ -105,7 +105,7 @@ _STATE_ARRAYS = ("state", "beta", "beta_dot", "ring", "inputs")
 
 
 def state_to_bytes(state: dict) -> bytes:
-    """An FMU state (see rotor_fmu.fmu) as bytes: its arrays as .npy records and the rest as JSON, in
+    """An FMU state (see rotor_fmu.fmu.slave) as bytes: its arrays as .npy records and the rest as JSON, in
     one .npz; no pickle either way. Never raises (pythonfmu would make the instance fatal): an
     unserialisable state gives b"", which deserialises to an empty state."""
     try:
@@ -163,7 +163,7 @@ def load_slave_class(resources: Path):
         except OSError:
             same = False
         if same:
-            return importlib.import_module(f"{PACKAGE}.fmu").AutorotatingRotor
+            return importlib.import_module(f"{PACKAGE}.fmu.slave").AutorotatingRotor
     alias = f"_{PACKAGE}_{cid[:16]}"
     if alias not in sys.modules:
         src = _stable_copy(code_root / PACKAGE, cid)
@@ -177,7 +177,7 @@ def load_slave_class(resources: Path):
         except BaseException:
             del sys.modules[alias]
             raise
-    return importlib.import_module(f"{alias}.fmu").AutorotatingRotor
+    return importlib.import_module(f"{alias}.fmu.slave").AutorotatingRotor
 
 
 if __name__ == MODEL_NAME:  # imported by pythonfmu as the FMU's slave module

@@ -7,7 +7,7 @@ case it resets the FMU, sets its parameters and inputs, initialises it and steps
 With the parameter ``stop_at_verdict`` = true the FMU is the seed's TSM run (sec. 3.1):
 each case ends at its verdict, the one ``rotor-fmu case`` and ``rotor-fmu sweep`` give.
 
->>> from rotor_fmu.fmu_batch import run_fmu_cases
+>>> from rotor_fmu.fmu.batch import run_fmu_cases
 >>> from rotor_fmu.simulation import CaseInputs
 >>> rows = run_fmu_cases("fmus/AutorotatingRotor.fmu",
 ...                      [CaseInputs(0.0, 0.0, 10.0, 200.0), CaseInputs(-2.0, 0.0, 10.0, 200.0)])
@@ -21,9 +21,9 @@ import math
 import shutil
 from pathlib import Path
 
-from .errors import InputError, RotorFmuError
-from .fmu_variables import INPUT_FIELDS, VERDICT_NAMES
-from .simulation import CaseInputs
+from ..errors import InputError, RotorFmuError
+from ..simulation import CaseInputs
+from .variables import INPUT_FIELDS, VERDICT_NAMES
 
 RESULT_OUTPUTS = (
     "rpm",
