@@ -904,8 +904,10 @@ def summary_line(result: FlightResult) -> str:
     s = result.summary
     rtf, loop = s.get("real_time_factor"), s.get("loop_real_time_factor")
     speed = f" ({rtf:.0f}x real time, the closed loop alone {loop:.0f}x)" if rtf and loop else ""
+    script = s.get("script")
+    what = f"{s['schedule']} schedule" if not script else f"script {Path(script).name}"
     return (
-        f"{s['schedule']} schedule ({s['rotor_backend']} rotor): {result.outcome}: {result.message}; "
+        f"{what} ({s['rotor_backend']} rotor): {result.outcome}: {result.message}; "
         f"{s['t_end_s']:.1f} s flown in {s['wall_s']:.1f} s{speed}; wrote {result.csv_path}"
     )
 
