@@ -84,6 +84,24 @@ def test_period_means_from_the_kernel_sums_equal_the_step_by_step_sums():
             assert fast[k] == pytest.approx(slow[k], rel=1e-12, abs=1e-9), k
 
 
+def test_the_section_map_jump_marches_the_same_steps():
+    """The section map jumps to three steps before each point's predicted crossing in one call:
+    the same kernel steps as marching them one call at a time, so the same crossing state and
+    period to the last bit, for the solution and for points off it (other rotor speeds)."""
+    case = CaseInputs(theta0_deg=-12.9, **HEADLINE)
+    sol = find_periodic(case, V1)
+    m = section.SectionMap({"cfg": V1}, 3, [case] * 3)
+    x = np.stack([sol.x, sol.x * 1.02, sol.x * 0.97])
+    v = section.unpack(x, m.blades)
+    rows = np.arange(3)
+    a, early_a = m._march(x, rows, v, 0.03, None, jump=True)
+    b, early_b = m._march(x, rows, v, 0.03, None, jump=False)
+    assert not early_a and not early_b
+    np.testing.assert_array_equal(a.x_next, b.x_next)
+    np.testing.assert_array_equal(a.period_s, b.period_s)
+    assert np.all(np.isfinite(a.x_next))
+
+
 def test_warm_start_from_the_seed_start_converges_to_the_same_solution():
     case = CaseInputs(theta0_deg=-12.9, **HEADLINE)
     a = find_periodic(case, V1)

@@ -104,13 +104,15 @@ class SectionMap:
         v = unpack(x, self.blades)
         if not np.all(np.isfinite(x)) or np.any(v["omega_rad_s"] <= 0):
             raise InputError("section state: Omega must be > 0 and every value finite")
-        for margin in (0.03, 0.3):
-            out = self._march(x, rows, v, margin, keep)
-            if not out[-1]:  # no case crossed before the step-by-step part began
+        # a case that crossed before the step-by-step part began is marched again with a wider
+        # margin (the jump first left out: without it the marching is the step-by-step one)
+        for margin, jump in ((0.03, True), (0.03, False), (0.3, True), (0.3, False)):
+            out = self._march(x, rows, v, margin, keep, jump)
+            if not out[-1]:
                 return out[0]
         return out[0]
 
-    def _march(self, x, rows, v, margin, keep):
+    def _march(self, x, rows, v, margin, keep, jump=True):
         sim = self.sim
         nc = x.shape[0]
         sim.set_rotor_state(rows, v["omega_rad_s"], 0.0, v["beta_rad"], v["beta_dot_rad_s"], v["lam"])
@@ -121,13 +123,15 @@ class SectionMap:
         n0 = np.maximum(np.floor((1.0 - margin) * n_est) - 2, 0)
         t_stop = n0 * dt
         sim.advance(t_stop)
-        # then on to three steps before the crossing predicted from where each point is now (its
-        # azimuth still to go at its present Omega: over the few steps left, Omega changes by far
-        # less than a step's worth); the marching is the same, in fewer calls
-        st = sim.state
-        ahead = np.floor((TWO_PI - st[:, tsm.S_PSI]) / (np.maximum(st[:, tsm.S_OMEGA], 1e-9) * dt)) - 3
-        t_stop = t_stop + np.clip(ahead, 0, None) * dt
-        sim.advance(t_stop)
+        if jump:
+            # then on to three steps before the crossing predicted from where each point is now
+            # (its azimuth still to go at its present Omega: over the few steps left, Omega changes
+            # by far less than a step's worth); the marching is the same, in fewer calls. Should
+            # a point cross within the jump, the caller marches again without it.
+            st = sim.state
+            ahead = np.floor((TWO_PI - st[:, tsm.S_PSI]) / (np.maximum(st[:, tsm.S_OMEGA], 1e-9) * dt)) - 3
+            t_stop = t_stop + np.clip(ahead, 0, None) * dt
+            sim.advance(t_stop)
         hist = [_row_state(sim, rows)]  # the last three section states and psi
         sim.advance(t_stop + dt)
         hist.append(_row_state(sim, rows))
