@@ -4,12 +4,13 @@ in a process pool, resumable; ``rotor-fmu envelope`` and ``tools/line_envelopes.
 command line (the same options).
 
     .venv/bin/rotor-fmu envelope --lines sweeps/seed_claim_lines.toml --out out/claims
-    .venv/bin/rotor-fmu envelope --alpha-s 2 --b1 -15 --v 700 --theta0 -11,-16 --out out/headline
+    .venv/bin/rotor-fmu envelope --alpha-s 2 --b1 -15 --v 700 --theta0=-11,-16 --out out/headline
     .venv/bin/python tools/line_envelopes.py --lines sweeps/fig9_schedule_lines.toml --out out/fig9
 
 A lines file is TOML: ``description`` and ``[[line]]`` tables with ``alpha_s``, ``b1``, ``v``
 (deg, deg, ft/s; ``a1`` optional), ``theta0 = [from, to]`` (deg) and optional ``items`` (a
-label). Writes, beside ``--out``:
+label). Or one line: ``--alpha-s``, ``--b1``, ``--v``, ``--theta0=FROM,TO`` (``--a1``, default 0;
+write the range with ``=`` when it starts with a minus). Writes, beside ``--out``:
 
 * ``OUT.csv``: every periodic solution of every traced branch, in the results format of
   ``rotor-fmu sweep`` (read by rotor_fmu.study.read_rows; ``status`` from the seed's criteria
@@ -35,7 +36,7 @@ method's verdicts, not the plain TSM's. Default: the plain TSM.
 ``--lines programme`` takes the lines of the seed's whole programme (sweeps/seed_programme.toml:
 every alpha_s, B1, V, A1 of each grid block over its block's theta0 range, 376 lines):
 
-    .venv/bin/python tools/line_envelopes.py --lines programme --out out/programme --seed-inertia-factor 0.1
+    .venv/bin/rotor-fmu envelope --lines programme --out out/programme --seed-inertia-factor 0.1
 
 ``--workers N`` (default: the usable cores) hands the lines out one at a time to N processes, one
 thread each (the kernel is serial per line). Each finished line is written to the cache as it ends
