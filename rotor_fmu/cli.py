@@ -281,6 +281,7 @@ def _add_envelope_command(sub) -> None:
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.argv = list(sys.argv[1:] if argv is None else argv)  # the command line, for the records
     try:
         return args.func(args)
     except RotorFmuError as exc:

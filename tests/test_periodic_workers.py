@@ -153,6 +153,7 @@ def test_the_envelope_command_runs_one_line_as_the_api_does(tmp_path, capsys):
     ] == [(w.theta0_lo_deg, w.theta0_hi_deg, w.lo_reason, w.hi_reason) for w in env.windows]
     meta = json.loads((tmp_path / "one.windows.csv.meta.json").read_text())
     assert meta["lines_file"] is None and meta["lines"] == 1
+    assert meta["command"] == "rotor-fmu " + " ".join(args + ["--no-progress", "--workers", "1"])
     capsys.readouterr()
     for bad, said in (
         (["envelope", "--alpha-s", "10", "--out", str(out)], "--b1, --v, --theta0"),

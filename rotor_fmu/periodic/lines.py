@@ -55,6 +55,7 @@ import json
 import math
 import multiprocessing
 import os
+import shlex
 import signal
 import sys
 import time
@@ -583,7 +584,7 @@ def main(argv=None, prog: str = "line_envelopes") -> int:
     ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n")[0])
     add_arguments(ap)
     args = ap.parse_args(argv)
-    command = "python tools/line_envelopes.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    command = "python tools/line_envelopes.py " + shlex.join(argv if argv is not None else sys.argv[1:])
     try:
         return run(args, command, prog)
     except RotorFmuError as exc:
@@ -593,4 +594,4 @@ def main(argv=None, prog: str = "line_envelopes") -> int:
 
 def cli_main(args) -> int:
     """``rotor-fmu envelope`` (errors printed by rotor_fmu.cli)."""
-    return run(args, "rotor-fmu envelope " + " ".join(sys.argv[2:]), "rotor-fmu envelope")
+    return run(args, "rotor-fmu " + shlex.join(args.argv), "rotor-fmu envelope")
