@@ -20,6 +20,7 @@ from pathlib import Path
 
 from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
+from setuptools.command.build_py import build_py
 
 KERNEL = Path("rotor_fmu") / "kernel"
 SOURCES = [str(KERNEL / name) for name in ("tsm_kernel.c", "section.c", "inflow.c")]
@@ -69,10 +70,23 @@ class BuildKernel(build_ext):
         return []  # no PyInit_ function: the library is loaded by ctypes, not imported
 
 
+class BuildPy(build_py):
+    """The package's modules, and the repository's airfoil tables (tables/*.c81, their one copy)
+    into the built package's data folder: an installed, not editable, rotor_fmu finds a rotor
+    file's table there by name (RotorConfig.table_path), as an editable one finds it in tables/."""
+
+    def run(self):
+        super().run()
+        data = Path(self.build_lib) / "rotor_fmu" / "data"
+        data.mkdir(parents=True, exist_ok=True)
+        for table in sorted(Path("tables").glob("*.c81")):
+            shutil.copy2(table, data / table.name)
+
+
 if shutil.which("cc") is None and shutil.which("gcc") is None and os.name != "nt":
     print("rotor-fmu: no C compiler (cc/gcc) on the PATH; the kernel cannot be built", file=sys.stderr)
 
 setup(
     ext_modules=[Extension("rotor_fmu.kernel._tsm_kernel", sources=SOURCES, depends=HEADERS)],
-    cmdclass={"build_ext": BuildKernel},
+    cmdclass={"build_ext": BuildKernel, "build_py": BuildPy},
 )

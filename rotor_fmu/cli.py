@@ -165,6 +165,12 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE.toml",
         help="rotor giving the FMU's parameter defaults (default: the seed's Table 1)",
     )
+    p.add_argument(
+        "--only",
+        choices=("native", "python"),
+        help="build one FMU: native (C, any FMI 2.0 host; needs a C compiler, not pythonfmu) or "
+        "python (pythonfmu, Python hosts); default both",
+    )
     p.set_defaults(func=_module_command("fmu.build"))
 
     p = sub.add_parser(

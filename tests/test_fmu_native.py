@@ -619,3 +619,16 @@ def test_a_table_swapped_by_the_airfoil_table_parameter_gives_the_engines_number
     finally:
         slave.freeInstance()
         shutil.rmtree(unzip, ignore_errors=True)
+
+
+def test_build_fmu_only_native_writes_the_native_fmu_alone(tmp_path, capsys):
+    """`rotor-fmu build-fmu --only native`: the native FMU only (it needs no pythonfmu), valid."""
+    import fmpy
+    from fmpy.validation import validate_fmu
+
+    import rotor_fmu.cli
+
+    assert rotor_fmu.cli.main(["build-fmu", "--out", str(tmp_path), "--only", "native"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["AutorotatingRotorNative.fmu"]
+    assert validate_fmu(str(tmp_path / "AutorotatingRotorNative.fmu")) == []
+    assert fmpy.read_model_description(str(tmp_path / "AutorotatingRotorNative.fmu")).modelName

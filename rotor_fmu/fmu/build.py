@@ -64,11 +64,11 @@ def build_fmu(
     Path
         The FMU's path.
     """
+    builder = _pythonfmu()  # before the slave's import, which needs pythonfmu too
     from ..airfoil import section_from_config
     from . import entry as fmu_entry
     from . import slave as fmu
 
-    builder = _pythonfmu()
     if cfg is None:
         cfg = load_config(rotor_file)
     out_dir = Path(out_dir)
@@ -201,10 +201,15 @@ def _rewrite_model_description(fmu_path: Path, transform) -> None:
 
 
 def cli_main(args) -> int:
-    """``rotor-fmu build-fmu [--out DIR] [--rotor FILE]``: both FMUs, side by side."""
+    """``rotor-fmu build-fmu [--out DIR] [--rotor FILE] [--only native|python]``: both FMUs, side
+    by side, or one of them (the native one needs no Python package beyond numpy, only a C
+    compiler)."""
     from .native import build_native_fmu
 
     cfg = load_config(args.rotor)
-    print(build_fmu(args.out, cfg=cfg))
-    print(build_native_fmu(args.out, cfg=cfg))
+    only = getattr(args, "only", None)
+    if only != "native":
+        print(build_fmu(args.out, cfg=cfg))
+    if only != "python":
+        print(build_native_fmu(args.out, cfg=cfg))
     return 0
