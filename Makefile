@@ -33,6 +33,8 @@ demo: $(STAMP)
 	# the headline line's periodic solutions through its steady window and folds (docs/periodic.md)
 	$(VENV)/bin/rotor-fmu continue --along theta0 --from -12.9 --to -16 --alpha-s 2 --b1 -15 --v 700 --out out/headline_branch.csv --no-progress
 	$(VENV)/bin/rotor-fmu plot out/headline_branch.csv --out out
+	# every steady window of the headline line, edges to 0.02 deg (docs/periodic.md)
+	$(VENV)/bin/rotor-fmu envelope --alpha-s 2 --b1 -15 --v 700 --theta0=-11,-16 --seed-inertia-factor 0.1 --out out/headline_envelope --no-progress
 	# the adverse schedule at the measured airspeed, then as the shipped JSBSim script (its settings are
 	# JSBSim tables of the airspeed): both meet the goal (docs/flight.md)
 	$(VENV)/bin/rotor-fmu fly --schedule integration/data/schedule_adverse.csv --fmu fmus/AutorotatingRotor.fmu --out out/flight_adverse --no-progress
