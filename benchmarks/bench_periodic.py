@@ -16,7 +16,7 @@ Measured:
 
 The whole programme in a process pool, timed end to end (docs/benchmarks.md, "line envelopes"):
 
-    /usr/bin/time .venv/bin/python tools/line_envelopes.py --lines programme --out out/programme
+    /usr/bin/time .venv/bin/rotor-fmu envelope --lines programme --out out/programme --seed-inertia-factor 0.1
 
 Results go to stdout with the machine and its load (uptime); docs/benchmarks.md quotes them.
 """
@@ -32,7 +32,6 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "benchmarks"))
-sys.path.insert(0, str(REPO / "tools"))
 
 from bench_sweep import machine  # noqa: E402
 
@@ -48,8 +47,8 @@ def load() -> str:
 
 def programme_lines():
     """(alpha_s, B1, V, A1, theta0 from, theta0 to) of every line of sweeps/seed_programme.toml, as
-    tools/line_envelopes.py --lines programme runs them."""
-    from line_envelopes import programme_lines as lines
+    rotor-fmu envelope --lines programme runs them."""
+    from rotor_fmu.periodic.lines import programme_lines as lines
 
     keys = ("alpha_s_deg", "b1_deg", "v_fts", "a1_deg", "theta0_from_deg", "theta0_to_deg")
     return [tuple(ln[k] for k in keys) for ln in lines()]
@@ -105,7 +104,7 @@ def main() -> int:
         "--compare",
         nargs=2,
         metavar="WINDOWS.csv",
-        help="only compare the windows of two tools/line_envelopes.py runs to 0.02 deg",
+        help="only compare the windows of two rotor-fmu envelope runs to 0.02 deg",
     )
     args = ap.parse_args()
     if args.compare:
